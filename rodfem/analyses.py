@@ -15,7 +15,7 @@ import numpy as np
 
 from rodfem.errors import SceneError
 from rodfem.post import gather_nodes, reactions, resultants, tip_state
-from rodfem.solver import NewtonSolver, solve_static
+from rodfem.solver import LINE_SEARCHES, NewtonSolver, solve_static
 
 log = logging.getLogger("rodfem")
 
@@ -36,11 +36,33 @@ def _int(a, k, default, lo=1):
     return iv
 
 
+def line_search_of(sopts: dict) -> str:
+    """``solver.line_search``, checked against :data:`rodfem.solver.LINE_SEARCHES`."""
+    ls = sopts.get("line_search", "basic")
+    if ls not in LINE_SEARCHES:
+        why = (" (PETSc's cp minimises a merit function that dead and follower moments do not "
+               "have, and stops on wrong states)") if ls == "cp" else ""
+        raise SceneError(f"solver.line_search must be one of {', '.join(LINE_SEARCHES)}, "
+                         f"got {ls!r}{why}")
+    return ls
+
+
 def make_solver(built, ctx) -> NewtonSolver:
     sopts = ctx.get("solver", {})
     p = built.problem
     return NewtonSolver(p.residual, p.jacobian, built.model.w, p.bcs,
-                        rtol=float(sopts.get("rtol", 1e-9)), max_it=int(sopts.get("max_it", 30)))
+                        rtol=float(sopts.get("rtol", 1e-9)), max_it=int(sopts.get("max_it", 30)),
+                        line_search=line_search_of(sopts), lu="auto",
+                        multipliers=has_multipliers(built.model))
+
+
+def has_multipliers(model) -> bool:
+    """Whether the model's tangent has zero diagonal blocks, which a non-pivoting LU cannot
+    factor: the Kirchhoff model's constraint force, and the warping torque of Vlasov's
+    restrained warping (a multiplier of nu3 = alpha). The mixed Cosserat form's force block is
+    -A^-1 and Benscoter's warping block -1/GD: not zero."""
+    return model.name == "kirchhoff" or (model.warping is not None
+                                         and model.warping_model == "vlasov")
 
 
 def _record(built, solver, holder):

@@ -8,7 +8,9 @@ rotations are reached at ``lam = 1``. Virtual work (source 001 (6.13)-(6.14), so
 * dead moment M: lam M . delta omega with delta Lambda Lambda^T = skew(delta omega), which is not
   the variation of any potential under finite 3D rotations, so the tangent is non-symmetric;
 * follower moment: lam (P M0) . delta omega;
-* gravity: potential -lam mu g . u with the mass per unit length mu.
+* gravity: potential -lam mu g . (u + (Lambda - Lambda0) c) with the mass per unit length mu and
+  the mass centre c = (c1, c2, 0) in section components (source 003 (53)): the weight acts at the
+  mass centre, so an offset from the centreline adds the moment (Lambda c) x mu g per length.
 
 Point loads act at mesh vertices, integrated with ``ds``/``dS`` over vertex meshtags (STACK_NOTES);
 their triad is a nodal Constant refreshed after each converged step.
@@ -70,8 +72,20 @@ class DistributedLoad:
 
 @dataclasses.dataclass
 class Gravity:
+    """Gravity g (acceleration, spatial) on the mass per length, acting at the mass centre."""
     g: tuple[float, float, float]
     mass_per_length: float
+    mass_centre: tuple[float, float] = (0.0, 0.0)
+
+    @staticmethod
+    def mass_centre_of(M) -> tuple[float, float]:
+        """(c1, c2) from a 6x6 mass matrix in the order (v1, v2, v3, w1, w2, w3): kinetic energy
+        1/2 int rho |v + w x x|^2 dA gives M[2, 3] = mu c2 and M[2, 4] = -mu c1."""
+        if M is None:
+            return (0.0, 0.0)
+        M = np.asarray(M, float)
+        mu = M[0, 0]
+        return (float(-M[2, 4] / mu), float(M[2, 3] / mu))
 
 
 class _NodeFrame:
@@ -122,6 +136,7 @@ class RodProblem:
         self._frames: dict[float, _NodeFrame] = {}
         self._build_bcs()
         self._build_forms()
+        model.prepare_commit()
 
     # -- vertices -----------------------------------------------------------------------------
     def _vertices(self, s):
@@ -222,6 +237,10 @@ class RodProblem:
             g = dolfinx.fem.Constant(m.mesh, np.asarray(self.gravity.g, float)
                                      * self.gravity.mass_per_length)
             Pi = Pi - lam * ufl.dot(g, u) * st.dx
+            c1, c2 = self.gravity.mass_centre
+            if c1 or c2:  # the weight's lever arm turns with the section
+                c = ufl.as_vector([float(c1), float(c2), 0.0])
+                Pi = Pi - lam * ufl.dot(g, m.triad() * c) * st.dx
         for k, d in enumerate(self.distributed):
             f = dolfinx.fem.Constant(m.mesh, np.asarray(d.force, float))
             mm = dolfinx.fem.Constant(m.mesh, np.asarray(d.moment, float))

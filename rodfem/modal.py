@@ -21,6 +21,7 @@ import logging
 
 import numpy as np
 import ufl
+from mpi4py import MPI
 
 import dolfinx
 import dolfinx.fem.petsc as fpetsc
@@ -48,7 +49,21 @@ def mass_form(model, M6: np.ndarray):
     return ufl.dot(b, M * a) * model.state.dx
 
 
+def compiled_mass_form(model, M6: np.ndarray):
+    """The compiled :func:`mass_form`, kept on the model (the scene builder calls this for a
+    modal analysis, so that the eigensolve does not pay for compilation)."""
+    M6 = np.ascontiguousarray(M6, dtype=float)
+    cached = getattr(model, "_mass_form", None)
+    if cached is not None and np.array_equal(cached[0], M6):
+        return cached[1]
+    form = dolfinx.fem.form(mass_form(model, M6))
+    model._mass_form = (M6.copy(), form)
+    return form
+
+
 def _label(model, U, T, M6):
+    """The mode's kind: the largest of its kinetic-energy parts, summed over all ranks' owned
+    nodes (so that every rank, and serial and parallel runs, give the same label)."""
     L0 = model.node_Lambda0[: U.shape[0]]
     parts = {
         "bending_about_d2": float(np.sum(np.einsum("ki,ki->k", U, L0[:, :, 0]) ** 2) * M6[0, 0]),
@@ -56,6 +71,8 @@ def _label(model, U, T, M6):
         "axial": float(np.sum(np.einsum("ki,ki->k", U, L0[:, :, 2]) ** 2) * M6[2, 2]),
         "torsion": float(np.sum(np.einsum("ki,ki->k", T, L0[:, :, 2]) ** 2) * M6[5, 5]),
     }
+    comm = model.mesh.comm
+    parts = {k: comm.allreduce(v, op=MPI.SUM) for k, v in parts.items()}
     return max(parts, key=parts.get)
 
 
@@ -77,8 +94,7 @@ def modal_analysis(problem, solver, M6, *, modes=6, load_factor=0.0, steps=1, sh
         problem.set_load(0.0)
     K = fpetsc.assemble_matrix(solver._J, bcs=solver.bcs, diagonal=1.0)
     K.assemble()
-    Mm = fpetsc.assemble_matrix(dolfinx.fem.form(mass_form(model, M6)), bcs=solver.bcs,
-                                diagonal=0.0)
+    Mm = fpetsc.assemble_matrix(compiled_mass_form(model, M6), bcs=solver.bcs, diagonal=0.0)
     Mm.assemble()
     eps = SLEPc.EPS().create(model.mesh.comm)
     eps.setOperators(K, Mm)

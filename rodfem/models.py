@@ -197,18 +197,25 @@ class RodModel:
         return [self.W.sub(self.i_alpha), self.W.sub(self.i_mu)]
 
     # -- state update -----------------------------------------------------------------------
+    def prepare_commit(self):
+        """Compile the state-update expressions of :meth:`commit` (once; the problem calls this
+        when it is built, so that the first load step does not pay for compilation)."""
+        if not self.rotation.incremental or hasattr(self, "_upd_exprs"):
+            return
+        st = self.state
+        ipts = st.Qt.element.interpolation_points()
+        _, nu = self.strains()
+        self._tmp_L = dolfinx.fem.Function(st.Qt)
+        self._tmp_n = dolfinx.fem.Function(st.Qv)
+        self._upd_exprs = (dolfinx.fem.Expression(self.triad(), ipts),
+                           dolfinx.fem.Expression(nu, ipts))
+
     def commit(self):
         """After a converged step: absorb the incremental rotation into the stored state."""
         if not self.rotation.incremental:
             return
         st = self.state
-        ipts = st.Qt.element.interpolation_points()
-        if not hasattr(self, "_upd_exprs"):
-            eta, nu = self.strains()
-            self._tmp_L = dolfinx.fem.Function(st.Qt)
-            self._tmp_n = dolfinx.fem.Function(st.Qv)
-            self._upd_exprs = (dolfinx.fem.Expression(self.triad(), ipts),
-                               dolfinx.fem.Expression(nu, ipts))
+        self.prepare_commit()
         eL, en = self._upd_exprs
         self._tmp_L.interpolate(eL)
         self._tmp_n.interpolate(en)

@@ -53,7 +53,7 @@ POINT_LOAD_KEYS = {"at", "force", "moment", "follower", "label"}
 DIST_LOAD_KEYS = {"distributed", "distributed_moment", "follower", "label"}
 GRAVITY_KEYS = {"gravity", "label"}
 OUTPUT_KEYS = {"xdmf", "vtx", "png", "plot", "directory"}
-SOLVER_KEYS = {"rtol", "max_it", "max_cuts"}
+SOLVER_KEYS = {"rtol", "max_it", "max_cuts", "line_search"}
 DOFS = ("ux", "uy", "uz", "rx", "ry", "rz")
 
 MODEL_BUILDERS: dict[str, Any] = {}
@@ -444,15 +444,21 @@ class RodBuilder:
         if want_planar not in ("auto", True, False):
             raise SceneError("rod.planar must be auto, true or false")
         ax = None
+        gravity = None if grav is None else Gravity(
+            tuple(grav), sec.mass_per_length, Gravity.mass_centre_of(sec.mass_matrix))
         if want_planar is not False and analysis.get("kind", "static") == "static":
             ax = planar_plane(triad, sec.law, supports, pts, dist, grav)
             if ax is not None and abs(getattr(model, "shear_center", (0.0, 0.0))[0]) > 0:
                 ax = None  # a shear centre off the plane's normal d1 couples n2 with the twist
+            if gravity is not None and any(gravity.mass_centre):
+                ax = None  # the weight off the centreline twists the rod out of any plane
             if want_planar is True and ax is None:
                 raise SceneError("rod.planar: true, but geometry, section or loads are not planar "
                                  "in a coordinate plane")
-        gravity = None if grav is None else Gravity(tuple(grav), sec.mass_per_length)
         problem = RodProblem(model, supports, pts, dist, gravity, planar_axis=ax)
+        if analysis.get("kind") == "modal" and sec.mass_matrix is not None:
+            from rodfem.modal import compiled_mass_form
+            compiled_mass_form(model, sec.mass_matrix)
         t2 = time.perf_counter()
         return BuiltRod(scene, model, problem, supports, pts, ax, sec.source,
                         {"section": t1 - t0, "build": t2 - t1}, sec)
@@ -560,7 +566,10 @@ def run_scene(source, *, comm=None, progress=None, output_dir=None, model=None) 
     output = scene.get("output", {}) or {}
     _keys(output, OUTPUT_KEYS, "output")
     solver_opts = scene.get("solver", {}) or {}
+    if not isinstance(solver_opts, dict):
+        raise SceneError("solver must be a mapping, e.g. {rtol: 1e-9, line_search: basic}")
     _keys(solver_opts, SOLVER_KEYS, "solver")
+    _analyses.line_search_of(solver_opts)
     ctx = {"comm": comm, "base_dir": base_dir, "analysis": analysis, "progress": progress,
            "solver": solver_opts, "output": output,
            "output_dir": pathlib.Path(output_dir) if output_dir else base_dir}

@@ -2,12 +2,22 @@
 
 :class:`NewtonSolver` compiles the residual and tangent forms once, owns its PETSc objects (SNES,
 matrix, vectors; options under a private prefix, removed from the global database after
-``setFromOptions``; ``destroy()`` or use as a context manager) and solves with plain Newton and a
-direct LU (MUMPS, which takes the non-symmetric tangents of dead and follower moments).
+``setFromOptions``; ``destroy()`` or use as a context manager) and solves with Newton's method
+(SNES ``newtonls``) and a direct LU: MUMPS (with pivoting: it takes the non-symmetric tangents
+of dead and follower moments and the zero diagonal blocks of Lagrange multipliers, on any number
+of ranks), or on one rank, for a tangent without multipliers, PETSc's own LU (no pivoting;
+1.5x faster from 8 to 4096 elements), with MUMPS as its fall-back. The line search is a choice (:data:`LINE_SEARCHES`): ``basic`` (full Newton
+steps, the default) or PETSc's ``bt`` (backtracking), ``l2`` (secant on the l2 norm of the
+residual) and ``nleqerr`` (Deuflhard's error-oriented damping).
 
 STACK_NOTES followed: the divergence tolerance is set large (the default 1e4 aborts the first step
 of a stiff rod); convergence by ``rtol`` or ``stol`` with a scaled ``atol``; line search ``basic``
-(plain Newton, with load-step cutting instead).
+by default (plain Newton with load-step cutting: a 3/4-turn roll-up in one load step takes 2 iterations
+with it, 17 with ``bt``). With a damping line search a short step means a stalled
+search as often as a converged iterate, so the step test (``stol``) counts only once the residual
+has fallen 1000-fold. PETSc's ``cp`` search is refused: it minimises a merit function that a
+non-conservative (dead or follower moment) tangent does not have, and under a dead end moment it
+stopped on a wrong state with a tiny step that met ``stol``.
 
 :func:`solve_static` steps the load factor from 0 to 1; on divergence it restores the last
 converged state and halves the step. It never raises on non-convergence: the result says
@@ -31,7 +41,7 @@ import dolfinx.fem.petsc as fpetsc
 
 from crosssections.blas import single_threaded_blas
 
-__all__ = ["NewtonSolver", "SolveInfo", "StepRecord", "StaticResult", "solve_static",
+__all__ = ["NewtonSolver", "LINE_SEARCHES", "SolveInfo", "StepRecord", "StaticResult", "solve_static",
            "ProgressBar", "REASONS"]
 
 log = logging.getLogger("rodfem")
@@ -40,6 +50,14 @@ REASONS = {getattr(PETSc.SNES.ConvergedReason, k): k
            for k in dir(PETSc.SNES.ConvergedReason) if not k.startswith("_")}
 
 _counter = itertools.count()
+
+#: line searches offered (SNES ``snes_linesearch_type``) and what each does
+LINE_SEARCHES = {
+    "basic": "full Newton steps (no line search); load-step cutting handles divergence",
+    "bt": "backtracking (cubic) on the residual norm",
+    "l2": "secant line search on the l2 norm of the residual",
+    "nleqerr": "Deuflhard's error-oriented affine-invariant damping",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,14 +75,34 @@ class NewtonSolver:
         F, J: UFL residual and its Gateaux derivative.
         w: the unknown Function (updated in place).
         bcs: Dirichlet conditions (their values are read at each solve).
+        line_search: one of :data:`LINE_SEARCHES`.
+        lu: ``mumps`` (pivoting; takes tangents with zero diagonal blocks, any number of
+            ranks), ``petsc`` (PETSc's own sparse LU with nested-dissection ordering: no
+            pivoting, one rank; 1.5x faster on rod tangents from 8 to 4096 elements) or ``auto``:
+            ``petsc`` on one rank unless ``multipliers``, else ``mumps``. Should a solve with
+            ``petsc`` fail (a zero pivot, or steps spoilt by a tiny one), the solver switches to
+            MUMPS for good and repeats it, before the caller cuts the step.
+        multipliers: the tangent has zero diagonal blocks (Lagrange multipliers).
         options: extra PETSc options (without prefix).
     """
 
     def __init__(self, F, J, w, bcs, *, rtol=1e-9, atol=1e-12, stol=1e-10, max_it=25,
+                 line_search: str = "basic", lu: str = "mumps", multipliers: bool = True,
                  options: dict | None = None, jit_options: dict | None = None):
+        if line_search not in LINE_SEARCHES:
+            why = (" (cp minimises a merit function that non-conservative loads do not have)"
+                   if line_search == "cp" else "")
+            raise ValueError(f"unknown line search {line_search!r}{why}; choose one of "
+                             + ", ".join(LINE_SEARCHES))
+        self.line_search = line_search
         self.w = w
         self.bcs = list(bcs)
         comm = w.function_space.mesh.comm
+        if lu == "auto":
+            lu = "petsc" if (comm.size == 1 and not multipliers) else "mumps"
+        if lu not in ("mumps", "petsc") or (lu == "petsc" and comm.size > 1):
+            raise ValueError(f"lu must be mumps, or petsc on one rank (or auto), not {lu!r}")
+        self.lu = lu
         self._F = dolfinx.fem.form(F, jit_options=jit_options)
         self._J = dolfinx.fem.form(J, jit_options=jit_options)
         self.A = fpetsc.create_matrix(self._J)
@@ -74,11 +112,14 @@ class NewtonSolver:
         self.snes = PETSc.SNES().create(comm)
         self.snes.setOptionsPrefix(self.prefix)
         opts = {
-            "snes_type": "newtonls", "snes_linesearch_type": "basic",
+            "snes_type": "newtonls", "snes_linesearch_type": line_search,
             "snes_divergence_tolerance": 1e30, "snes_max_funcs": 100000,
-            "ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": "mumps",
-            "mat_mumps_icntl_24": 1,  # null-pivot detection: singular tangents fail cleanly
+            "ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": lu,
         }
+        if lu == "mumps":
+            opts["mat_mumps_icntl_24"] = 1  # null-pivot detection: singular tangents fail cleanly
+        else:
+            opts["pc_factor_zeropivot"] = 0.0  # PETSc's absolute 2.2e-14 misfires on tiny units
         opts.update(options or {})
         db = PETSc.Options()
         for k, v in opts.items():
@@ -112,7 +153,9 @@ class NewtonSolver:
             return R.CONVERGED_FNORM_ABS
         if fnorm <= self.rtol * self._f0:
             return R.CONVERGED_FNORM_RELATIVE
-        if ynorm <= self.stol * xnorm:
+        if ynorm <= self.stol * xnorm and (self.line_search == "basic"
+                                           or fnorm <= 1e-3 * self._f0):
+            # a damped search may take a tiny step because it stalled: not convergence
             return R.CONVERGED_SNORM_RELATIVE
         if fnorm > 0.5 * prev and fnorm <= 1e-7 * self._f0:
             return R.CONVERGED_SNORM_RELATIVE  # the round-off floor
@@ -148,7 +191,31 @@ class NewtonSolver:
         self._eval_F(self.snes, self.x, self.b)
         return self.b.norm()
 
+    def _use_mumps(self):
+        """Switch the LU to MUMPS (with pivoting and null-pivot detection) for good."""
+        log.info("PETSc's LU failed on this tangent (a zero or tiny pivot without pivoting): "
+                 "switching to MUMPS")
+        db = PETSc.Options()
+        opts = {"pc_factor_mat_solver_type": "mumps", "mat_mumps_icntl_24": 1}
+        for k, v in opts.items():
+            db[self.prefix + k] = v
+        pc = self.snes.getKSP().getPC()
+        pc.reset()
+        pc.setFromOptions()
+        for k in opts:
+            del db[self.prefix + k]
+        self.lu = "mumps"
+
     def solve(self) -> SolveInfo:
+        info = self._solve()
+        if not info.converged and self.lu == "petsc":
+            # a zero pivot fails the factorisation; a tiny one spoils the Newton steps. Either
+            # way the pivoting LU decides before the step is cut.
+            self._use_mumps()
+            info = self._solve()
+        return info
+
+    def _solve(self) -> SolveInfo:
         self.w.x.petsc_vec.copy(self.x)
         # the Dirichlet values go into the initial guess, so the first residual is the load
         fpetsc.set_bc(self.x, self.bcs)

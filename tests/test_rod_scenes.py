@@ -16,7 +16,7 @@ import pytest
 import yaml
 
 from conftest import read_json, run_module, section_spec
-from rod_fixtures import cantilever, run
+from rod_fixtures import cantilever, rot_to_vec, run
 
 BEND = {
     "name": "45-degree bend",
@@ -234,6 +234,38 @@ def test_gravity_distributed_and_interior_point_loads():
     assert -c["tip"]["displacement"][2] == pytest.approx(
         P * aa**2 * (3 * L - aa) / (6 * EI) + P * aa / 1e9, rel=1e-6)
     assert c["tip"]["position"] == pytest.approx(d["tip"]["position"], rel=1e-12)
+
+
+@pytest.mark.parametrize("model", ["cosserat", "kirchhoff"])
+def test_gravity_acts_at_the_mass_centre(model):
+    """Weight off the centreline: a straight cantilever along x with d1 = y, d2 = z and its mass
+    centre at c1 d1 (source 003 (53)). Gravity g along -z then acts with the lever arm c1 d1: a
+    uniform torque t = (c1 e_y) x (-mu g e_z) . e_x = -c1 mu g per length, so the tip twists by
+    t L^2 / (2 GJ) (uniform torque on a cantilever, elementary statics), and the clamp carries
+    the moment -t L about x. The bending is the plain uniform load: mu g L^4 / (8 EI) [EB], plus
+    mu g L^2 / (2 GA) (shear). Linear regime: loads 1e-6 of the stiffnesses."""
+    L, EI, GJ, GA, mu, c1, g = 2.0, 3.0, 0.5, 1e9, 2.0, 0.1, 1e-6
+    M = np.zeros((6, 6))  # order (v1, v2, v3, w1, w2, w3); 1/2 int rho |v + w x x|^2 dA
+    M[:3, :3] = mu * np.eye(3)
+    c = np.array([c1, 0.0, 0.0])
+    S = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
+    M[:3, 3:] = -mu * S  # v . (w x c) = -v^T skew(c) w
+    M[3:, :3] = M[:3, 3:].T
+    M[3:, 3:] = np.diag([0.01, 0.01 + mu * c1**2, 0.02 + mu * c1**2])
+    K = np.diag([GA, GA, 1e9, EI, EI, GJ]).tolist()
+    r = run(cantilever(L, elements=6, degree=3, model=model,
+                       section={"stiffness": K, "mass": M.tolist()},
+                       loads=[{"gravity": [0, 0, -g]}]))
+    assert r["converged"] and not r["planar"]
+    t = -c1 * mu * g
+    twist = rot_to_vec(r["tip"]["rotation"])[0]
+    assert twist == pytest.approx(t * L**2 / (2 * GJ), rel=1e-5)
+    shear = 0.0 if model == "kirchhoff" else mu * g * L**2 / (2 * GA)
+    assert -r["tip"]["displacement"][2] == pytest.approx(
+        mu * g * L**4 / (8 * EI) + shear, rel=1e-5)
+    react = r["reactions"][0]
+    assert react["force"][2] == pytest.approx(mu * g * L, rel=1e-9)
+    assert react["moment"][0] == pytest.approx(-t * L, rel=1e-6)
 
 
 def test_follower_moment_rolls_up_like_a_dead_one_and_follower_force_turns():

@@ -1,0 +1,90 @@
+"""Newton's line search (``solver.line_search``): every offered search reaches the right state.
+
+Reference [RU]: the roll-up of a cantilever by an end moment M is a circle of radius EI/M (pure
+bending, n = 0, exact for the Cosserat rod); the tip sits at (sin(kL)/k, 0, -(1 - cos(kL))/k) with
+k = M/EI, and its director has turned by kL about the moment's axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rod_fixtures import cantilever, expm_skew, run
+from rodfem.errors import SceneError
+from rodfem.solver import LINE_SEARCHES
+
+
+@pytest.mark.parametrize("line_search", sorted(LINE_SEARCHES))
+def test_each_line_search_rolls_up_three_quarters_in_one_step(line_search):
+    """A 3/4-turn roll-up (kL = 3 pi / 2) in one load step, so Newton starts far from the
+    solution; every search must land on the exact circle [RU] (to the P3 discretisation error,
+    2e-6 L as in test_rod_closed_forms), not just report convergence."""
+    L, EI = 10.0, 2.0
+    M = 1.5 * np.pi * EI / L
+    sc = cantilever(L, elements=16, degree=3, steps=1,
+                    section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
+                    loads=[{"at": "end", "moment": [0, M, 0]}])
+    sc["solver"] = {"line_search": line_search, "max_it": 60}
+    r = run(sc)
+    assert r["converged"], r.get("message")
+    k = M / EI
+    exact = np.array([np.sin(k * L) / k, 0.0, -(1 - np.cos(k * L)) / k])
+    assert np.linalg.norm(np.array(r["tip"]["position"]) - exact) < 2e-6 * L
+    assert np.allclose(np.array(r["tip"]["rotation"]), expm_skew([0, k * L, 0]), atol=2e-6)
+
+
+@pytest.mark.parametrize("bad,words", [("cp", "merit function"), ("newton", "basic, bt")])
+def test_unknown_or_refused_line_search_is_a_scene_error(bad, words):
+    sc = cantilever(1.0, loads=[{"at": "end", "force": [0, 0, 1e-3]}])
+    sc["solver"] = {"line_search": bad}
+    with pytest.raises(SceneError, match=words):
+        run(sc)
+
+
+def test_solver_block_must_be_a_mapping():
+    sc = cantilever(1.0, loads=[{"at": "end", "force": [0, 0, 1e-3]}])
+    sc["solver"] = ["bt"]
+    with pytest.raises(SceneError, match="solver must be a mapping"):
+        run(sc)
+
+
+def _built(scene):
+    import copy
+
+    from mpi4py import MPI
+
+    from rodfem.scene import MODEL_BUILDERS
+    sc = copy.deepcopy(scene)
+    ctx = {"comm": MPI.COMM_WORLD, "base_dir": ".", "analysis": sc["analysis"], "solver": {},
+           "progress": None}
+    return MODEL_BUILDERS[sc.get("model", "cosserat")].build(sc, ctx)
+
+
+@pytest.mark.parametrize("model", ["cosserat", "kirchhoff"])
+def test_lu_choice_gives_the_same_state(model):
+    """PETSc's LU (no pivoting) and MUMPS reach the same equilibrium. On the Kirchhoff model's
+    tangent (a zero diagonal block: the constraint's multiplier) PETSc's LU fails, and the solver
+    switches to MUMPS by itself. Reference: the 3/4-turn roll-up circle [RU]."""
+    from rodfem.analyses import has_multipliers
+    from rodfem.solver import NewtonSolver, solve_static
+    L, EI = 10.0, 2.0
+    M = 1.5 * np.pi * EI / L
+    sc = cantilever(L, elements=16, degree=3, steps=3, model=model,
+                    section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
+                    loads=[{"at": "end", "moment": [0, M, 0]}])
+    tips = {}
+    for lu in ("petsc", "mumps"):
+        b = _built(sc)
+        assert has_multipliers(b.model) == (model == "kirchhoff")
+        p = b.problem
+        with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu=lu) as s:
+            res = solve_static(p, s, steps=3)
+            assert res.converged, res.message
+            if lu == "petsc":
+                assert s.lu == ("mumps" if model == "kirchhoff" else "petsc")
+        tips[lu] = b.model.nodal_positions()[np.argmax(b.model.node_s)]
+    k = M / EI
+    exact = np.array([np.sin(k * L) / k, 0.0, -(1 - np.cos(k * L)) / k])
+    assert np.linalg.norm(tips["mumps"] - exact) < 2e-6 * L
+    assert np.allclose(tips["petsc"], tips["mumps"], rtol=0, atol=1e-10 * L)
