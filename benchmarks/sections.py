@@ -159,8 +159,10 @@ def main():
     # whole-process times for the cheapest rows reaching 1e-6 in J
     have_peers = (not args.no_peers) and ensure_peers()
     if have_peers:
-        peer_sizes = {"rectangle": [0.01, 0.002, 0.0005], "circle": [0.01, 0.002, 0.0005],
-                      "channel": [2e-4, 5e-5]}
+        # the rectangle down to 64,000 cells: the accuracies of 1e-7 where a whole process
+        # of ours is no longer mostly imports (0.55 s of mpi4py, gmsh, dolfinx)
+        peer_sizes = {"rectangle": [0.01, 0.002, 0.0005, 0.0001, 0.00005],
+                      "circle": [0.01, 0.002, 0.0005], "channel": [2e-4, 5e-5]}
         if args.quick:
             peer_sizes = {k: v[:2] for k, v in peer_sizes.items()}
         for case, ms in peer_sizes.items():
@@ -193,7 +195,7 @@ def main():
               "whole process, P3 rows for ours):")
         for case in ("rectangle", "circle", "channel"):
             for what in ("J_err", "sc_err", "k_err"):
-                for tol in (1e-4, 1e-5, 1e-6):
+                for tol in (1e-4, 1e-5, 1e-6, 1e-7):
                     ours = [r for r in rows if r["tool"] == "rodfem" and r["case"] == case
                             and r[what] <= tol]
                     peer = [r for r in rows if r["tool"] == "sectionproperties"

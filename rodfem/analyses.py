@@ -52,17 +52,7 @@ def make_solver(built, ctx) -> NewtonSolver:
     p = built.problem
     return NewtonSolver(p.residual, p.jacobian, built.model.w, p.bcs,
                         rtol=float(sopts.get("rtol", 1e-9)), max_it=int(sopts.get("max_it", 30)),
-                        line_search=line_search_of(sopts), lu="auto",
-                        multipliers=has_multipliers(built.model))
-
-
-def has_multipliers(model) -> bool:
-    """Whether the model's tangent has zero diagonal blocks, which a non-pivoting LU cannot
-    factor: the Kirchhoff model's constraint force, and the warping torque of Vlasov's
-    restrained warping (a multiplier of nu3 = alpha). The mixed Cosserat form's force block is
-    -A^-1 and Benscoter's warping block -1/GD: not zero."""
-    return model.name == "kirchhoff" or (model.warping is not None
-                                         and model.warping_model == "vlasov")
+                        line_search=line_search_of(sopts), lu="auto")
 
 
 def _record(built, solver, holder):

@@ -3,12 +3,12 @@
 :class:`NewtonSolver` compiles the residual and tangent forms once, owns its PETSc objects (SNES,
 matrix, vectors; options under a private prefix, removed from the global database after
 ``setFromOptions``; ``destroy()`` or use as a context manager) and solves with Newton's method
-(SNES ``newtonls``) and a direct LU: MUMPS (with pivoting: it takes the non-symmetric tangents
-of dead and follower moments and the zero diagonal blocks of Lagrange multipliers, on any number
-of ranks), or on one rank, for a tangent without multipliers, PETSc's own LU (no pivoting;
-1.5x faster from 8 to 4096 elements), with MUMPS as its fall-back. The line search is a choice (:data:`LINE_SEARCHES`): ``basic`` (full Newton
-steps, the default) or PETSc's ``bt`` (backtracking), ``l2`` (secant on the l2 norm of the
-residual) and ``nleqerr`` (Deuflhard's error-oriented damping).
+(SNES ``newtonls``) and a pivoting sparse LU that takes the non-symmetric tangents of dead and
+follower moments and the zero diagonal blocks of Lagrange multipliers: KLU on one rank (1.2-1.5x
+faster than MUMPS on rod tangents), with MUMPS as its fall-back, and MUMPS on several ranks.
+The line search is a choice (:data:`LINE_SEARCHES`): ``basic`` (full Newton steps, the default)
+or PETSc's ``bt`` (backtracking), ``l2`` (secant on the l2 norm of the residual) and ``nleqerr``
+(Deuflhard's error-oriented damping).
 
 STACK_NOTES followed: the divergence tolerance is set large (the default 1e4 aborts the first step
 of a stiff rod); convergence by ``rtol`` or ``stol`` with a scaled ``atol``; line search ``basic``
@@ -76,18 +76,16 @@ class NewtonSolver:
         w: the unknown Function (updated in place).
         bcs: Dirichlet conditions (their values are read at each solve).
         line_search: one of :data:`LINE_SEARCHES`.
-        lu: ``mumps`` (pivoting; takes tangents with zero diagonal blocks, any number of
-            ranks), ``petsc`` (PETSc's own sparse LU with nested-dissection ordering: no
-            pivoting, one rank; 1.5x faster on rod tangents from 8 to 4096 elements) or ``auto``:
-            ``petsc`` on one rank unless ``multipliers``, else ``mumps``. Should a solve with
-            ``petsc`` fail (a zero pivot, or steps spoilt by a tiny one), the solver switches to
-            MUMPS for good and repeats it, before the caller cuts the step.
-        multipliers: the tangent has zero diagonal blocks (Lagrange multipliers).
+        lu: the sparse direct solver: ``mumps`` (any number of ranks), ``klu`` (SuiteSparse's
+            KLU, one rank: 1.2-1.5x faster than MUMPS on rod tangents from 8 to 4096 elements)
+            or ``auto`` (``klu`` on one rank, ``mumps`` on several). Both pivot, so they take
+            the zero diagonal blocks of Lagrange multipliers. Should a solve with ``klu`` fail,
+            the solver switches to MUMPS for good and repeats it before the caller cuts the step.
         options: extra PETSc options (without prefix).
     """
 
     def __init__(self, F, J, w, bcs, *, rtol=1e-9, atol=1e-12, stol=1e-10, max_it=25,
-                 line_search: str = "basic", lu: str = "mumps", multipliers: bool = True,
+                 line_search: str = "basic", lu: str = "mumps",
                  options: dict | None = None, jit_options: dict | None = None):
         if line_search not in LINE_SEARCHES:
             why = (" (cp minimises a merit function that non-conservative loads do not have)"
@@ -99,10 +97,11 @@ class NewtonSolver:
         self.bcs = list(bcs)
         comm = w.function_space.mesh.comm
         if lu == "auto":
-            lu = "petsc" if (comm.size == 1 and not multipliers) else "mumps"
-        if lu not in ("mumps", "petsc") or (lu == "petsc" and comm.size > 1):
-            raise ValueError(f"lu must be mumps, or petsc on one rank (or auto), not {lu!r}")
+            lu = "klu" if comm.size == 1 else "mumps"
+        if lu not in ("mumps", "klu") or (lu == "klu" and comm.size > 1):
+            raise ValueError(f"lu must be mumps, or klu on one rank (or auto), not {lu!r}")
         self.lu = lu
+        self._comm = comm
         self._F = dolfinx.fem.form(F, jit_options=jit_options)
         self._J = dolfinx.fem.form(J, jit_options=jit_options)
         self.A = fpetsc.create_matrix(self._J)
@@ -118,8 +117,6 @@ class NewtonSolver:
         }
         if lu == "mumps":
             opts["mat_mumps_icntl_24"] = 1  # null-pivot detection: singular tangents fail cleanly
-        else:
-            opts["pc_factor_zeropivot"] = 0.0  # PETSc's absolute 2.2e-14 misfires on tiny units
         opts.update(options or {})
         db = PETSc.Options()
         for k, v in opts.items():
@@ -192,25 +189,26 @@ class NewtonSolver:
         return self.b.norm()
 
     def _use_mumps(self):
-        """Switch the LU to MUMPS (with pivoting and null-pivot detection) for good."""
-        log.info("PETSc's LU failed on this tangent (a zero or tiny pivot without pivoting): "
-                 "switching to MUMPS")
-        db = PETSc.Options()
-        opts = {"pc_factor_mat_solver_type": "mumps", "mat_mumps_icntl_24": 1}
-        for k, v in opts.items():
-            db[self.prefix + k] = v
-        pc = self.snes.getKSP().getPC()
-        pc.reset()
-        pc.setFromOptions()
-        for k in opts:
-            del db[self.prefix + k]
+        """Switch the LU to MUMPS (null-pivot detection) for good: a fresh KSP (a PC whose
+        factorisation failed stays failed)."""
+        log.info("KLU failed on this tangent: switching to MUMPS")
+        ksp = PETSc.KSP().create(self._comm)
+        ksp.setOperators(self.A)
+        ksp.setType("preonly")
+        pc = ksp.getPC()
+        pc.setType("lu")
+        pc.setFactorSolverType("mumps")
+        pc.setFactorSetUpSolverType()
+        pc.getFactorMatrix().setMumpsIcntl(24, 1)
+        self.snes.setKSP(ksp)
+        ksp.destroy()  # the SNES holds its reference
         self.lu = "mumps"
 
     def solve(self) -> SolveInfo:
         info = self._solve()
-        if not info.converged and self.lu == "petsc":
-            # a zero pivot fails the factorisation; a tiny one spoils the Newton steps. Either
-            # way the pivoting LU decides before the step is cut.
+        if not info.converged and self.lu == "klu":
+            # a failed factorisation, or steps that did not converge: MUMPS decides before the
+            # step is cut
             self._use_mumps()
             info = self._solve()
         return info

@@ -62,11 +62,10 @@ def _built(scene):
 
 
 @pytest.mark.parametrize("model", ["cosserat", "kirchhoff"])
-def test_lu_choice_gives_the_same_state(model):
-    """PETSc's LU (no pivoting) and MUMPS reach the same equilibrium. On the Kirchhoff model's
-    tangent (a zero diagonal block: the constraint's multiplier) PETSc's LU fails, and the solver
-    switches to MUMPS by itself. Reference: the 3/4-turn roll-up circle [RU]."""
-    from rodfem.analyses import has_multipliers
+def test_klu_and_mumps_give_the_same_state(model):
+    """KLU (one rank) and MUMPS reach the same equilibrium, on the mixed Cosserat tangent and on
+    the Kirchhoff model's (a zero diagonal block: the constraint's multiplier; both pivot).
+    Reference: the 3/4-turn roll-up circle [RU]."""
     from rodfem.solver import NewtonSolver, solve_static
     L, EI = 10.0, 2.0
     M = 1.5 * np.pi * EI / L
@@ -74,17 +73,45 @@ def test_lu_choice_gives_the_same_state(model):
                     section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
                     loads=[{"at": "end", "moment": [0, M, 0]}])
     tips = {}
-    for lu in ("petsc", "mumps"):
+    for lu in ("klu", "mumps", "switched"):
         b = _built(sc)
-        assert has_multipliers(b.model) == (model == "kirchhoff")
         p = b.problem
-        with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu=lu) as s:
+        with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs,
+                          lu="mumps" if lu == "mumps" else "klu") as s:
+            if lu == "switched":
+                s._use_mumps()  # the fall-back's KSP must solve like a MUMPS solver made so
             res = solve_static(p, s, steps=3)
             assert res.converged, res.message
-            if lu == "petsc":
-                assert s.lu == ("mumps" if model == "kirchhoff" else "petsc")
+            assert s.lu == ("klu" if lu == "klu" else "mumps")
         tips[lu] = b.model.nodal_positions()[np.argmax(b.model.node_s)]
     k = M / EI
     exact = np.array([np.sin(k * L) / k, 0.0, -(1 - np.cos(k * L)) / k])
     assert np.linalg.norm(tips["mumps"] - exact) < 2e-6 * L
-    assert np.allclose(tips["petsc"], tips["mumps"], rtol=0, atol=1e-10 * L)
+    assert np.allclose(tips["klu"], tips["mumps"], rtol=0, atol=1e-10 * L)
+    assert np.allclose(tips["switched"], tips["mumps"], rtol=0, atol=1e-12 * L)
+
+
+def test_a_failed_klu_solve_is_repeated_with_mumps():
+    """One Newton iteration cannot converge a large-deflection cantilever under a tip force
+    (P L^2 / EI = 10): the KLU attempt fails, the solver switches to MUMPS and repeats it (which
+    fails too), and the result says so."""
+    from rodfem.solver import NewtonSolver
+    L, EI = 10.0, 2.0
+    sc = cantilever(L, elements=8, degree=2, steps=1,
+                    section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
+                    loads=[{"at": "end", "force": [0, 0, 10 * EI / L**2]}])
+    b = _built(sc)
+    p = b.problem
+    with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu="klu", max_it=1) as s:
+        p.set_load(1.0)
+        info = s.solve()
+        assert not info.converged and info.reason == "DIVERGED_MAX_IT"
+        assert s.lu == "mumps"
+
+
+def test_lu_must_be_known():
+    from rodfem.solver import NewtonSolver
+    b = _built(cantilever(1.0, loads=[{"at": "end", "force": [0, 0, 1e-3]}]))
+    p = b.problem
+    with pytest.raises(ValueError, match="lu must be mumps"):
+        NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu="petsc")
