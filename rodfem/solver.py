@@ -193,22 +193,29 @@ class NewtonSolver:
         factorisation failed stays failed)."""
         log.info("KLU failed on this tangent: switching to MUMPS")
         ksp = PETSc.KSP().create(self._comm)
+        ksp.setOptionsPrefix(self.prefix)
+        opts = {"ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": "mumps",
+                "mat_mumps_icntl_24": 1}
+        db = PETSc.Options()
+        for k, v in opts.items():
+            db[self.prefix + k] = v
         ksp.setOperators(self.A)
-        ksp.setType("preonly")
-        pc = ksp.getPC()
-        pc.setType("lu")
-        pc.setFactorSolverType("mumps")
-        pc.setFactorSetUpSolverType()
-        pc.getFactorMatrix().setMumpsIcntl(24, 1)
+        ksp.setFromOptions()
+        ksp.getPC().setFromOptions()
+        for k in opts:
+            del db[self.prefix + k]
         self.snes.setKSP(ksp)
         ksp.destroy()  # the SNES holds its reference
         self.lu = "mumps"
 
     def solve(self) -> SolveInfo:
+        start = self.w.x.array.copy() if self.lu == "klu" else None
         info = self._solve()
         if not info.converged and self.lu == "klu":
             # a failed factorisation, or steps that did not converge: MUMPS decides before the
-            # step is cut
+            # step is cut, from the same start (the residual callbacks wrote the iterates to w)
+            self.w.x.array[:] = start
+            self.w.x.scatter_forward()
             self._use_mumps()
             info = self._solve()
         return info

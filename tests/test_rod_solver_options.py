@@ -100,13 +100,17 @@ def test_a_failed_klu_solve_is_repeated_with_mumps():
     sc = cantilever(L, elements=8, degree=2, steps=1,
                     section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
                     loads=[{"at": "end", "force": [0, 0, 10 * EI / L**2]}])
-    b = _built(sc)
-    p = b.problem
-    with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu="klu", max_it=1) as s:
-        p.set_load(1.0)
-        info = s.solve()
-        assert not info.converged and info.reason == "DIVERGED_MAX_IT"
-        assert s.lu == "mumps"
+    runs = {}
+    for lu in ("klu", "mumps"):
+        b = _built(sc)
+        p = b.problem
+        with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu=lu, max_it=1) as s:
+            p.set_load(1.0)
+            runs[lu] = s.solve()
+            assert not runs[lu].converged and runs[lu].reason == "DIVERGED_MAX_IT"
+            assert s.lu == "mumps"
+    # the repeat starts where the KLU attempt started, not from its last iterate
+    assert np.allclose(runs["klu"].residuals, runs["mumps"].residuals, rtol=1e-10)
 
 
 def test_lu_must_be_known():
