@@ -61,19 +61,22 @@ def compiled_mass_form(model, M6: np.ndarray):
     return form
 
 
-def _label(model, U, T, M6):
-    """The mode's kind: the largest of its kinetic-energy parts, summed over all ranks' owned
-    nodes (so that every rank, and serial and parallel runs, give the same label)."""
-    L0 = model.node_Lambda0[: U.shape[0]]
-    parts = {
-        "bending_about_d2": float(np.sum(np.einsum("ki,ki->k", U, L0[:, :, 0]) ** 2) * M6[0, 0]),
-        "bending_about_d1": float(np.sum(np.einsum("ki,ki->k", U, L0[:, :, 1]) ** 2) * M6[1, 1]),
-        "axial": float(np.sum(np.einsum("ki,ki->k", U, L0[:, :, 2]) ** 2) * M6[2, 2]),
-        "torsion": float(np.sum(np.einsum("ki,ki->k", T, L0[:, :, 2]) ** 2) * M6[5, 5]),
-    }
-    comm = model.mesh.comm
-    parts = {k: comm.allreduce(v, op=MPI.SUM) for k, v in parts.items()}
-    return max(parts, key=parts.get)
+KINDS = ("bending_about_d2", "bending_about_d1", "axial", "torsion")
+
+
+def _labels(model, U, T, M6) -> list[str]:
+    """Each mode's kind: the largest of its kinetic-energy parts (translation along d1, d2, d3,
+    rotation about d3), summed over all ranks' owned nodes in one reduction (so that every rank,
+    and serial and parallel runs, give the same labels). U, T: (modes, nodes, 3)."""
+    L0 = model.node_Lambda0[: U.shape[1]]
+    parts = np.stack([
+        np.einsum("mki,ki->mk", U, L0[:, :, 0]) ** 2 * M6[0, 0],
+        np.einsum("mki,ki->mk", U, L0[:, :, 1]) ** 2 * M6[1, 1],
+        np.einsum("mki,ki->mk", U, L0[:, :, 2]) ** 2 * M6[2, 2],
+        np.einsum("mki,ki->mk", T, L0[:, :, 2]) ** 2 * M6[5, 5],
+    ], axis=-1).sum(axis=1)
+    parts = model.mesh.comm.allreduce(parts, op=MPI.SUM)
+    return [KINDS[int(i)] for i in np.argmax(parts, axis=1)]
 
 
 def modal_analysis(problem, solver, M6, *, modes=6, load_factor=0.0, steps=1, shift=0.0):
@@ -108,7 +111,8 @@ def modal_analysis(problem, solver, M6, *, modes=6, load_factor=0.0, steps=1, sh
     ksp = st.getKSP()
     ksp.setType("preonly")
     ksp.getPC().setType("lu")
-    ksp.getPC().setFactorSolverType("mumps")
+    # KLU on one rank (pivoting; the shifted operator K - sigma M is indefinite), MUMPS on several
+    ksp.getPC().setFactorSolverType("klu" if model.mesh.comm.size == 1 else "mumps")
     with single_threaded_blas():
         eps.solve()
     vr, vi = K.createVecRight(), K.createVecRight()
@@ -130,23 +134,33 @@ def modal_analysis(problem, solver, M6, *, modes=6, load_factor=0.0, steps=1, sh
     f = dolfinx.fem.Function(model.W)
     n = model.V_u.dofmap.index_map.size_local
     comm = model.mesh.comm
-    for om2, vec in pairs[:modes]:
+    pairs = pairs[:modes]
+    Us, Ts = [], []
+    for _, vec in pairs:
         vec.copy(f.x.petsc_vec)
         f.x.scatter_forward()
-        uu = f.x.array[model.map_u].reshape(-1, 3)[:n]
-        tt = f.x.array[model.map_t].reshape(-1, 3)[:n]
-        kind = _label(model, uu, tt, M6)
-        parts = comm.allgather((model.node_s[:n], uu, tt))
-        s = np.concatenate([p[0] for p in parts])
-        U = np.concatenate([p[1] for p in parts])
-        T = np.concatenate([p[2] for p in parts])
-        o = np.argsort(s)
-        scale = np.abs(U).max() or np.abs(T).max() or 1.0
-        out.append({"frequency_hz": float(np.sqrt(om2) / (2 * np.pi)),
-                    "omega": float(np.sqrt(om2)), "kind": kind,
-                    "s": s[o].tolist(), "displacement": (U[o] / scale).tolist(),
-                    "rotation": (T[o] / scale).tolist()})
+        Us.append(f.x.array[model.map_u].reshape(-1, 3)[:n])
+        Ts.append(f.x.array[model.map_t].reshape(-1, 3)[:n])
         vec.destroy()
+    if pairs:
+        Us, Ts = np.array(Us), np.array(Ts)
+        kinds = _labels(model, Us, Ts, M6)
+        parts = comm.allgather((model.node_s[:n], Us, Ts))
+        s = np.concatenate([p[0] for p in parts])
+        o = np.argsort(s)
+        U = np.concatenate([p[1] for p in parts], axis=1)[:, o]
+        T = np.concatenate([p[2] for p in parts], axis=1)[:, o]
+        s = s[o].tolist()
+    for k, (om2, _) in enumerate(pairs):
+        # scaled so that the largest displacement component is +1 (rotation if none): the
+        # same shape, sign included, on any number of ranks
+        Uk, Tk = U[k], T[k]
+        ref = Uk if np.abs(Uk).max() > 0 else Tk
+        scale = ref.flat[np.argmax(np.abs(ref))] or 1.0
+        out.append({"frequency_hz": float(np.sqrt(om2) / (2 * np.pi)),
+                    "omega": float(np.sqrt(om2)), "kind": kinds[k],
+                    "s": s, "displacement": (Uk / scale).tolist(),
+                    "rotation": (Tk / scale).tolist()})
     if not out:
         raise SceneError("the modal analysis found no modes: does the section have mass "
                          "(mass_per_length, rotary_inertia or a mass matrix)?")
