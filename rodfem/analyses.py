@@ -15,7 +15,7 @@ import numpy as np
 
 from rodfem.errors import SceneError
 from rodfem.post import gather_nodes, reactions, resultants, tip_state
-from rodfem.solver import LINE_SEARCHES, NewtonSolver, solve_static
+from rodfem.solver import NewtonSolver, check_line_search, solve_static
 
 log = logging.getLogger("rodfem")
 
@@ -39,11 +39,10 @@ def _int(a, k, default, lo=1):
 def line_search_of(sopts: dict) -> str:
     """``solver.line_search``, checked against :data:`rodfem.solver.LINE_SEARCHES`."""
     ls = sopts.get("line_search", "basic")
-    if ls not in LINE_SEARCHES:
-        why = (" (PETSc's cp minimises a merit function that dead and follower moments do not "
-               "have, and stops on wrong states)") if ls == "cp" else ""
-        raise SceneError(f"solver.line_search must be one of {', '.join(LINE_SEARCHES)}, "
-                         f"got {ls!r}{why}")
+    try:
+        check_line_search(ls)
+    except ValueError as exc:
+        raise SceneError(f"solver.line_search {exc}") from None
     return ls
 
 

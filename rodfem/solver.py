@@ -12,8 +12,8 @@ or PETSc's ``bt`` (backtracking), ``l2`` (secant on the l2 norm of the residual)
 
 STACK_NOTES followed: the divergence tolerance is set large (the default 1e4 aborts the first step
 of a stiff rod); convergence by ``rtol`` or ``stol`` with a scaled ``atol``; line search ``basic``
-by default (plain Newton with load-step cutting: a 3/4-turn roll-up in one load step takes 2 iterations
-with it, 17 with ``bt``). With a damping line search a short step means a stalled
+by default (plain Newton with load-step cutting: a 3/4-turn roll-up in one load step takes 2
+iterations with it, 17 with ``bt``). With a damping line search a short step means a stalled
 search as often as a converged iterate, so the step test (``stol``) counts only once the residual
 has fallen 1000-fold. PETSc's ``cp`` search is refused: it minimises a merit function that a
 non-conservative (dead or follower moment) tangent does not have, and under a dead end moment it
@@ -41,8 +41,8 @@ import dolfinx.fem.petsc as fpetsc
 
 from crosssections.blas import single_threaded_blas
 
-__all__ = ["NewtonSolver", "LINE_SEARCHES", "SolveInfo", "StepRecord", "StaticResult", "solve_static",
-           "ProgressBar", "REASONS"]
+__all__ = ["NewtonSolver", "LINE_SEARCHES", "check_line_search", "SolveInfo", "StepRecord",
+           "StaticResult", "solve_static", "ProgressBar", "REASONS"]
 
 log = logging.getLogger("rodfem")
 
@@ -58,6 +58,22 @@ LINE_SEARCHES = {
     "l2": "secant line search on the l2 norm of the residual",
     "nleqerr": "Deuflhard's error-oriented affine-invariant damping",
 }
+
+
+def check_line_search(name) -> None:
+    """Raise ValueError unless ``name`` is one of :data:`LINE_SEARCHES`."""
+    if name not in LINE_SEARCHES:
+        why = (" (PETSc's cp minimises a merit function that dead and follower moments do not "
+               "have, and stops on wrong states)") if name == "cp" else ""
+        raise ValueError(f"must be one of {', '.join(LINE_SEARCHES)}, got {name!r}{why}")
+
+
+def _lu_options(lu: str) -> dict:
+    """PETSc options of the direct solve (without prefix)."""
+    opts = {"ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": lu}
+    if lu == "mumps":
+        opts["mat_mumps_icntl_24"] = 1  # null-pivot detection: singular tangents fail cleanly
+    return opts
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,11 +103,7 @@ class NewtonSolver:
     def __init__(self, F, J, w, bcs, *, rtol=1e-9, atol=1e-12, stol=1e-10, max_it=25,
                  line_search: str = "basic", lu: str = "mumps",
                  options: dict | None = None, jit_options: dict | None = None):
-        if line_search not in LINE_SEARCHES:
-            why = (" (cp minimises a merit function that non-conservative loads do not have)"
-                   if line_search == "cp" else "")
-            raise ValueError(f"unknown line search {line_search!r}{why}; choose one of "
-                             + ", ".join(LINE_SEARCHES))
+        check_line_search(line_search)
         self.line_search = line_search
         self.w = w
         self.bcs = list(bcs)
@@ -112,23 +124,13 @@ class NewtonSolver:
         self.snes.setOptionsPrefix(self.prefix)
         opts = {
             "snes_type": "newtonls", "snes_linesearch_type": line_search,
-            "snes_divergence_tolerance": 1e30, "snes_max_funcs": 100000,
-            "ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": lu,
+            "snes_divergence_tolerance": 1e30, "snes_max_funcs": 100000, **_lu_options(lu),
+            **(options or {}),
         }
-        if lu == "mumps":
-            opts["mat_mumps_icntl_24"] = 1  # null-pivot detection: singular tangents fail cleanly
-        opts.update(options or {})
-        db = PETSc.Options()
-        for k, v in opts.items():
-            db[self.prefix + k] = v
         self.snes.setFunction(self._eval_F, self.b)
         self.snes.setJacobian(self._eval_J, self.A)
         self.snes.setTolerances(rtol=rtol, atol=atol, stol=stol, max_it=max_it)
-        self.snes.setFromOptions()
-        self.snes.getKSP().setFromOptions()
-        self.snes.getKSP().getPC().setFromOptions()
-        for k in opts:
-            del db[self.prefix + k]
+        self._from_options(opts, self.snes, self.snes.getKSP(), self.snes.getKSP().getPC())
         self.snes.setConvergenceHistory(length=max_it + 1, reset=True)
         self.atol = atol
         self.rtol, self.stol, self.max_it = rtol, stol, max_it
@@ -188,22 +190,25 @@ class NewtonSolver:
         self._eval_F(self.snes, self.x, self.b)
         return self.b.norm()
 
+    def _from_options(self, opts: dict, *objs):
+        """Configure PETSc objects from ``opts`` under the private prefix, then remove them
+        from the global options database."""
+        db = PETSc.Options()
+        for k, v in opts.items():
+            db[self.prefix + k] = v
+        for obj in objs:
+            obj.setFromOptions()
+        for k in opts:
+            del db[self.prefix + k]
+
     def _use_mumps(self):
         """Switch the LU to MUMPS (null-pivot detection) for good: a fresh KSP (a PC whose
         factorisation failed stays failed)."""
         log.info("KLU failed on this tangent: switching to MUMPS")
         ksp = PETSc.KSP().create(self._comm)
         ksp.setOptionsPrefix(self.prefix)
-        opts = {"ksp_type": "preonly", "pc_type": "lu", "pc_factor_mat_solver_type": "mumps",
-                "mat_mumps_icntl_24": 1}
-        db = PETSc.Options()
-        for k, v in opts.items():
-            db[self.prefix + k] = v
         ksp.setOperators(self.A)
-        ksp.setFromOptions()
-        ksp.getPC().setFromOptions()
-        for k in opts:
-            del db[self.prefix + k]
+        self._from_options(_lu_options("mumps"), ksp, ksp.getPC())
         self.snes.setKSP(ksp)
         ksp.destroy()  # the SNES holds its reference
         self.lu = "mumps"
