@@ -26,7 +26,7 @@ args, _ = parser.parse_known_args()
 out = pathlib.Path(args.out)
 # -
 
-# The scene is a plain dictionary: the same keys as a YAML scene file (docs/scenes.md).
+# The scene is a plain dictionary: the same keys as a YAML scene file (README: Rod scenes).
 
 scene = {
     "name": "45-degree bend",

@@ -1,6 +1,6 @@
 """rodfem: geometrically exact Cosserat and Kirchhoff rods in UFL, solved with PETSc SNES.
 
-Public API (see docs/scenes.md for the scene files of ``python -m rodfem run``):
+Public API (see README: Rod scenes for the scene files of ``python -m rodfem run``):
 
 * geometry: :mod:`rodfem.geometry` (Straight, Arc, Helix, PointsCurve, ReferenceTriad,
   build_rod_mesh);

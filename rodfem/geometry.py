@@ -6,7 +6,7 @@ at the start, and the Darboux vector of that triad (its spatial curvature, so th
 D_i' = omega x D_i, source 000 10.2.3 / source 001 (6.4) with nu0 = P0^T omega). A linear pretwist
 phi(s) of the section about D3 is added on top by :class:`ReferenceTriad`.
 
-Transport rules (documented in docs/scenes.md):
+Transport rules (documented in README: Rod scenes):
 
 * straight: the triad is constant;
 * arc: the triad turns about the binormal t0 x n0 at the rate 1/radius (for a plane curve the

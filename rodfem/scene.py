@@ -1,6 +1,6 @@
 """Scenes: one problem in one YAML/JSON file, validated, built and run.
 
-The keys are a contract (docs/scenes.md documents each one). The runner is table-driven:
+The keys are a contract (README: Rod scenes documents each one). The runner is table-driven:
 
 * :data:`MODEL_BUILDERS` maps ``model:`` names to builders (``cosserat``, ``kirchhoff``; another
   package may register ``solid``) with the keys they accept and a ``build(scene, ctx)``;
@@ -532,7 +532,7 @@ register_model_builder("solid", ExternalRunner("rodfem.solid.scene", translate=s
 
 
 def run_scene(source, *, comm=None, progress=None, output_dir=None, model=None) -> dict:
-    """Validate, build and run a scene; returns the OUT dictionary (docs/scenes.md).
+    """Validate, build and run a scene; returns the OUT dictionary (README: Rod scenes).
 
     ``model`` overrides the scene's ``model`` (``rodfem run SCENE --model solid``).
     """
@@ -545,7 +545,7 @@ def run_scene(source, *, comm=None, progress=None, output_dir=None, model=None) 
         scene = dict(scene, model=model)
     if not isinstance(scene.get("solid", {}) or {}, dict):
         raise SceneError("solid must be a mapping of the 3D settings (size, order, law, solver, "
-                         "...), see docs/solid.md")
+                         "...), see README: The 3D solid")
     model_name = scene.get("model", "cosserat")
     if model_name not in MODEL_BUILDERS:
         raise SceneError(f"model must be one of {sorted(MODEL_BUILDERS)}, got {model_name!r}")

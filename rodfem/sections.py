@@ -1,6 +1,6 @@
 """From a scene's ``section:`` entry to a constitutive law (and a mass per length).
 
-Accepted forms (docs/scenes.md):
+Accepted forms (README: Rod scenes):
 
 * numbers: ``{EA, GA1, GA2, GJ, EI1, EI2}`` with optional ``EI12``, ``c33`` (stretch-twist
   coupling, source 001 (6.50), (6.57)), ``tension_center: [x1, x2]``, ``shear_center: [x1, x2]``

@@ -130,7 +130,7 @@ def test_rectangle_cantilever_to_L_over_h_50_on_a_finer_mesh():
 def test_full_clamp_at_nu_zero_matches_the_weak_clamp():
     """With nu = 0 the physical clamp (u = 0 on the face) has no Poisson contraction to stop:
     the full-clamp 3D beam agrees with the rod to the same O((h/L)^2) (measured +5.6e-4 and
-    -3.8e-4 (h/L)^2 at L/h = 5 and 10; docs/solid.md: 3e-5 at L/h = 5 for a square)."""
+    -3.8e-4 (h/L)^2 at L/h = 5 and 10; README: The 3D solid: 3e-5 at L/h = 5 for a square)."""
     for lh in (5, 10):
         sc = cantilever_scene(lh)
         sc["section"]["spec"] = rect_spec(nu=0.0)

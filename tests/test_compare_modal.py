@@ -17,8 +17,8 @@ What rod theory leaves out, and the tolerance:
   = 0.15 % (about d2) and 0.33 % (about d1) (Timoshenko, Young & Weaver, Vibration Problems in
   Engineering, 5.12). The 3D clamp (u = 0 on the face: modal analysis has no weak clamp) stops
   the root's Poisson contraction and warping, a first-order end effect: 0.077 h/L of the static
-  compliance of a square at nu = 0.3 (docs/solid.md), about half of it in frequency, 0.2-0.3 %
-  here.
+  compliance of a square at nu = 0.3 (README: The 3D solid), about half of it in frequency,
+  0.2-0.3 % here.
 - Torsion: the rods use GJ (free warping) and the polar mass moment; the 3D clamp restrains the
   warping (for a compact section about 1 % of the twist at L/h = 10, tests/test_rod_warping_solid
   .py, so ~0.5 % at L/h = 13-20, half of it in frequency), and the 3D section's warping motion

@@ -6,7 +6,7 @@ at the start; the force F along d2 (parallel to the web) acts at the end's centr
 centre of the bounding box, which is |x1s| = 36.0 mm from the shear centre S (crosssections'
 pole of phi_S). The force bends the channel about d1 and, through its offset, twists it by the
 torque about S, T = -x1s F (source 003 (45a); tests/test_rod_warping.py [OF]). The 3D solid
-applies F as a traction whose resultant acts at the centreline point (docs/solid.md).
+applies F as a traction whose resultant acts at the centreline point (README: The 3D solid).
 
 - Restrained warping (``supports: [{at: start, clamp: true, warping: fixed}]``; ``auto`` resolves
   to the same for this open section): Vlasov's twist of a cantilever under a constant torque,

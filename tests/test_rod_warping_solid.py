@@ -2,7 +2,7 @@
 
 The 3D clamp (``clamp: full``, u = 0 on the face) stops the root section's warping; the end
 torque is the solid's linear traction T x (X - Xc) / I_p. Twist angles are the solid's
-best-fit rotations of the station faces (docs/solid.md); torques are small (1 N m: the twist
+best-fit rotations of the station faces (README: The 3D solid); torques are small (1 N m: the twist
 stays below 1e-3 rad, where the best-fit rotation of a linear field is the small rotation; at
 0.1 rad it is atan(theta), 0.3 % less).
 

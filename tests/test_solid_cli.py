@@ -39,7 +39,7 @@ def test_one_scene_file_runs_both_ways(tmp_path):
     for key in ("converged", "steps", "tip", "centerline", "reactions", "wall_time"):
         assert key in rod and key in solid, key
     # Timoshenko rod vs 3D with rod theory's (mean) clamp: O((h/L)^2) = 1e-2 of the deflection
-    # at most (docs/solid.md: measured -3.7e-4 at L/h = 10)
+    # at most (README: The 3D solid: measured -3.7e-4 at L/h = 10)
     w_rod, w_solid = rod["tip"]["position"][2], solid["tip"]["position"][2]
     assert w_solid == pytest.approx(w_rod, rel=1e-2)
     assert solid["reactions"][0]["force"][2] == pytest.approx(-1.0e5, rel=1e-6)

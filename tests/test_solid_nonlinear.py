@@ -122,7 +122,7 @@ def test_follower_end_moment_rolls_the_beam_into_an_arc():
     """A follower end moment M (turning with the end face's best-fit rotation) bends the beam
     into a circular arc of curvature M / EI (the roll-up, issue 3: closed form): tip angle
     M L / EI and tip position (R sin(theta), R (1 - cos(theta))), R = EI / M. Staggered
-    follower updates are validated to about 55 degrees (docs/solid.md)."""
+    follower updates are validated to about 55 degrees (README: The 3D solid)."""
     L = 20.0
     EI = E / 12.0
     theta = math.pi / 6

@@ -4,7 +4,7 @@ The solid is the scene's section (``section: {spec: {...}}`` or ``{file: SPEC}``
 spec) swept along ``rod.centerline`` (straight or arc) from the section frame ``(d1, d2)`` at the
 start. ``supports`` clamp faces, end ``loads`` become tractions with the right resultant about the
 centreline point, distributed loads and gravity body forces (:mod:`rodfem.solid.model`). The
-``solid:`` block sets the 3D discretisation; see ``docs/solid.md`` for every key and default.
+``solid:`` block sets the 3D discretisation; the README (The 3D solid) has every key and default.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ __all__ = ["SOLID_DEFAULTS", "run_scene", "parse_solid_block", "section_from_sce
 
 log = logging.getLogger(__name__)
 
-#: Defaults of the ``solid:`` block (None: derived, see docs/solid.md).
+#: Defaults of the ``solid:`` block (None: derived, see README: The 3D solid).
 SOLID_DEFAULTS: dict[str, object] = {
     "size": None,            # in-plane mesh size: max(A / P, D / 20) (A/P: half of 2A/P)
     "axial_size": None,      # mesh layer thickness along the axis: max(2 size, D / 4)
