@@ -108,7 +108,7 @@ class Section:
         return MeshInfo(cells=self.smesh.num_cells_global(),
                         dofs=dofs, degree=self.model.degree,
                         geometry_order=self.smesh.geometry_order, size=size,
-                        ranks=self.comm.size)
+                        ranks=self.comm.size, parts=self.smesh.num_parts)
 
     def _run(self, name: str):
         if name in self._done:

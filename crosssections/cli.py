@@ -72,6 +72,12 @@ def format_table(d: dict) -> str:
         rows.append(("shear stiffness K11, K22, K12", _vec((K[0][0], K[1][1], K[0][1]))))
         rows.append(("shear factors (energy)", _vec(s["shear_factors"])))
         rows.append(("shear factors (Cowper)", _vec(s["shear_factors_cowper"])))
+        parts = d.get("mesh", {}).get("parts", 1)
+        if parts > 1:
+            rows.append(("  note", f"{parts} disconnected parts, tied by rigid diaphragms: the "
+                                   "shear factors compare K with G A of all parts and lose their "
+                                   "single-section meaning (Cowper's assumes one connected "
+                                   "section)"))
     add("warping constant Gamma", "warping_constant")
     add("E Gamma", "EGamma")
     add("mass per length", "mass_per_length")
@@ -96,8 +102,10 @@ def format_table(d: dict) -> str:
     m = d.get("mesh", {})
     if m:
         lines.append("")
+        parts = m.get("parts", 1)
         lines.append(f"mesh: {m['cells']} cells, {m['dofs']} dofs, P{m['degree']} on order-"
-                     f"{m['geometry_order']} geometry, {m['ranks']} rank(s)")
+                     f"{m['geometry_order']} geometry, {m['ranks']} rank(s)"
+                     + (f", {parts} disconnected parts" if parts > 1 else ""))
     for wmsg in d.get("warnings", []):
         lines.append(f"warning: {wmsg}")
     return "\n".join(lines)

@@ -22,7 +22,8 @@ from crosssections.analysis.weighted import WeightedProperties
 
 @dataclass(frozen=True)
 class MeshInfo:
-    """Attributes: cells and dofs (global), element degree, geometry order, mesh size, ranks."""
+    """Attributes: cells and dofs (global), element degree, geometry order, mesh size, ranks,
+    and the number of connected parts of the section."""
 
     cells: int
     dofs: int
@@ -30,6 +31,7 @@ class MeshInfo:
     geometry_order: int
     size: float | None
     ranks: int
+    parts: int = 1
 
 
 def _jsonable(v: Any) -> Any:

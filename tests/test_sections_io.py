@@ -116,6 +116,10 @@ def test_calculator_json_table_and_pictures(tmp_path):
     assert d["mass_per_length"] == pytest.approx(7850.0 * A, rel=1e-5)
     assert d["J"] == pytest.approx(J_rectangle(1.0, 2.0) + np.pi * 0.5**4 / 2, rel=1e-4)
     assert "shear centre" in p.stdout and "6x6 stiffness" in p.stdout
+    # the rectangle and the circle at (3, 0) do not touch: two parts, and the table says what
+    # that does to the shear factors
+    assert d["mesh"]["parts"] == 2
+    assert "2 disconnected parts, tied by rigid diaphragms" in p.stdout
     for name in ("mesh.png", "warping.png", "shear_stress_unit_torque.png"):
         png = tmp_path / "png" / name
         assert png.stat().st_size > 10_000
