@@ -89,6 +89,8 @@ def test_serial_and_two_ranks_agree(tmp_path, name):
         assert np.allclose(a["frequencies_hz"], b["frequencies_hz"], rtol=1e-8)
         # each mode's kind is labelled from all ranks' nodes, not one rank's share
         assert [m["kind"] for m in a["modes"]] == [m["kind"] for m in b["modes"]]
+        for ma, mb in zip(a["modes"], b["modes"]):  # shapes, sign included
+            assert np.allclose(ma["displacement"], mb["displacement"], atol=1e-6)
     if "buckling" in a:
         assert np.allclose(a["buckling"]["critical_load_factors"],
                            b["buckling"]["critical_load_factors"], rtol=1e-9)

@@ -42,6 +42,26 @@ def test_unknown_or_refused_line_search_is_a_scene_error(bad, words):
         run(sc)
 
 
+def test_cp_line_search_stops_on_a_wrong_state():
+    """Why ``cp`` is refused: under a dead end moment (no potential) it reports convergence on
+    the 3/4-turn roll-up far from the exact circle [RU] (measured: 24.6 off on L = 10)."""
+    from rodfem.solver import NewtonSolver, solve_static
+    L, EI = 10.0, 2.0
+    M = 1.5 * np.pi * EI / L
+    sc = cantilever(L, elements=16, degree=3, steps=1,
+                    section={"EA": 1e4, "GA1": 1e4, "GA2": 1e4, "GJ": 1.0, "EI1": EI, "EI2": EI},
+                    loads=[{"at": "end", "moment": [0, M, 0]}])
+    b = _built(sc)
+    p = b.problem
+    with NewtonSolver(p.residual, p.jacobian, b.model.w, p.bcs, lu="mumps", max_it=60,
+                      options={"snes_linesearch_type": "cp"}) as s:
+        res = solve_static(p, s, steps=1)
+    k = M / EI
+    exact = np.array([np.sin(k * L) / k, 0.0, -(1 - np.cos(k * L)) / k])
+    tip = b.model.nodal_positions()[np.argmax(b.model.node_s)]
+    assert res.converged and np.linalg.norm(tip - exact) > 0.1 * L
+
+
 def test_solver_block_must_be_a_mapping():
     sc = cantilever(1.0, loads=[{"at": "end", "force": [0, 0, 1e-3]}])
     sc["solver"] = ["bt"]
