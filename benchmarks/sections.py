@@ -3,7 +3,10 @@
     .venv/bin/python benchmarks/sections.py [--quick] [--no-peers]
 
 Prints a table of (tool, section, element order, mesh size, cells, dofs, analysis time, whole
-process time, relative errors of J, shear centre and shear factor against their references),
+process time without the error estimate (like the peers, which give none), relative errors of J,
+shear centre and shear factor against their references, our estimate of the J error, the
+estimate's own time, and the whole process with the estimate the calculator gives by default),
+the estimate's honesty (estimate / true error) and cost,
 then equal-accuracy speed-ups and the 50,000-cell timing. sectionproperties (PyPI) runs in its own
 virtual environment `.venv-peers` (made on first use: `pip install sectionproperties`; it must not
 go into `.venv`, whose numpy/vtk come from Debian), as separate processes.
@@ -65,12 +68,14 @@ def our_region(case):
 NU = {"rectangle": 0.0, "circle": 0.3, "channel": 0.3}
 
 
-def spec(case, size, order):
+def spec(case, size, order, estimate=True):
     return {"materials": {"m": {"E": 1.0, "nu": NU[case]}}, "regions": [our_region(case)],
-            "mesh": {"size": size, "order": order}}
+            "mesh": {"size": size, "order": order, "error_estimate": estimate}}
 
 
-def run_ours(case, size, order, analyses=("torsion", "shear")):
+def run_ours(case, size, order, analyses=("torsion", "shear"), estimate=False):
+    """One of our runs: the result of the analyses alone, mesh and analysis times, and with
+    ``estimate`` the error estimate (crosssections.accuracy, the h/2 mesh) with its own time."""
     from crosssections import Section
 
     t0 = time.perf_counter()
@@ -78,12 +83,16 @@ def run_ours(case, size, order, analyses=("torsion", "shear")):
         t1 = time.perf_counter()
         r = s.results(list(analyses), estimate=False)  # the analysis alone
         t2 = time.perf_counter()
-    return r, t1 - t0, t2 - t1
+        est = s.estimate(list(analyses)) if estimate else None
+    return r, t1 - t0, t2 - t1, est
 
 
-def our_process_time(case, size, order):
+def our_process_time(case, size, order, estimate=False):
+    """The calculator's whole process (imports, mesh, torsion and shear), with or without the
+    error estimate it gives by default (the peers give none: the like-for-like column is
+    without)."""
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(spec(case, size, order), f)
+        json.dump(spec(case, size, order, estimate), f)
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "crosssections", "analyze", f.name, "--analyses",
                     "torsion,shear"], check=True, capture_output=True, cwd=ROOT)
@@ -132,9 +141,9 @@ def main():
     # warm the form cache (timings below are warm)
     for case in ("rectangle", "circle", "channel"):
         for order in (1, 2, 3):
-            run_ours(case, 0.5 if case != "channel" else 0.05, order)
-    rC, _, _ = run_ours("channel", 0.004, 3)
-    rC2, _, _ = run_ours("channel", 0.008, 3)
+            run_ours(case, 0.5 if case != "channel" else 0.05, order, estimate=True)
+    rC, _, _, _ = run_ours("channel", 0.004, 3)
+    rC2, _, _, _ = run_ours("channel", 0.008, 3)
     ref_channel = {"J": rC.torsion.J, "sc": np.array(rC.shear.shear_center)}
     print(f"# channel reference (P3, h = 0.004): J = {rC.torsion.J:.10g}, shear centre = "
           f"{rC.shear.shear_center}; change from h = 0.008: "
@@ -153,14 +162,15 @@ def main():
         ref = refs[case]
         for order in (1, 2, 3):
             for h in hs:
-                r, t_mesh, t_an = run_ours(case, h, order)
+                r, t_mesh, t_an, est = run_ours(case, h, order, estimate=True)
                 sc_err = float(np.linalg.norm(np.array(r.shear.shear_center) - ref["sc"])
                                / ref["L"])
                 k_err = abs(r.shear.shear_factors[0] / ref["k"] - 1) if ref["k"] else float("nan")
                 rows.append(dict(tool="rodfem", case=case, order=order, size=h, cells=r.mesh.cells,
                                  dofs=r.mesh.dofs, t_analysis=t_an, t_total=t_mesh + t_an,
                                  t_process=float("nan"), J_err=abs(r.torsion.J / ref["J"] - 1),
-                                 sc_err=sc_err, k_err=k_err))
+                                 sc_err=sc_err, k_err=k_err, J_est=est["J"], t_est=est["time"],
+                                 t_process_est=float("nan")))
     # whole-process times for the cheapest rows reaching 1e-6 in J
     have_peers = (not args.no_peers) and ensure_peers()
     if have_peers:
@@ -183,20 +193,31 @@ def main():
                                      cells=o["cells"], dofs=o["dofs"], t_analysis=o["t_analysis"],
                                      t_total=o["t_mesh"] + o["t_analysis"],
                                      t_process=o["t_process"],
-                                     J_err=abs(o["J"] / ref["J"] - 1), sc_err=sc_err, k_err=k_err))
+                                     J_err=abs(o["J"] / ref["J"] - 1), sc_err=sc_err, k_err=k_err,
+                                     J_est=float("nan"), t_est=float("nan"),
+                                     t_process_est=float("nan")))
     # whole-process times of ours for the rows a user would pick (P3)
     for row in rows:
         if row["tool"] == "rodfem" and row["order"] == 3:
             row["t_process"] = our_process_time(row["case"], row["size"], 3)
+            row["t_process_est"] = our_process_time(row["case"], row["size"], 3, estimate=True)
     hdr = (f"{'tool':<18}{'section':<15}{'P':>2}{'size':>9}{'cells':>8}{'dofs':>8}"
            f"{'analysis s':>11}{'mesh+an s':>10}{'process s':>10}{'err J':>10}{'err sc':>10}"
-           f"{'err k':>10}")
+           f"{'err k':>10}{'est J':>10}{'est s':>8}{'proc+est s':>11}")
     print(hdr)
     print("-" * len(hdr))
     for r in rows:
         print(f"{r['tool']:<18}{r['case']:<15}{r['order']:>2}{r['size']:>9.2g}{r['cells']:>8}{r['dofs']:>8}"
               f"{r['t_analysis']:>11.4f}{r['t_total']:>10.4f}{r['t_process']:>10.3f}"
-              f"{r['J_err']:>10.2e}{r['sc_err']:>10.2e}{r['k_err']:>10.2e}")
+              f"{r['J_err']:>10.2e}{r['sc_err']:>10.2e}{r['k_err']:>10.2e}"
+              f"{r['J_est']:>10.2e}{r['t_est']:>8.3f}{r['t_process_est']:>11.3f}")
+    ests = [r for r in rows if r["tool"] == "rodfem" and r["J_err"] > 1e-11]
+    ratio = [r["J_est"] / r["J_err"] for r in ests]
+    cost = [r["t_est"] / r["t_analysis"] for r in ests]
+    print(f"\nError estimate of J (h/2 with Richardson's factor, crosssections.accuracy): "
+          f"estimate / true error {min(ratio):.3f} .. {max(ratio):.3f} over {len(ests)} rows "
+          f"(true error above 1e-11); its cost {min(cost):.1f} .. {max(cost):.1f} times the "
+          "analysis")
     if have_peers:
         print("\nEqual accuracy: the cheapest run of each tool reaching the error (analysis time; "
               "whole process, P3 rows for ours):")

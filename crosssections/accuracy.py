@@ -38,8 +38,10 @@ the quantity::
     e_h = |q_h - q_h/2| rho^r / (rho^r - 1),    rho = sqrt(cells_h/2 / cells_h)
 
 (rho: the measured size ratio of the two meshes, about 2; gmsh does not halve the cells of a
-small curved section exactly), r = min(2 p, 4) for the stiffnesses and centres (energy
-quantities of degree-p fields), r = p for the stresses' extremes (gradients).
+small curved section exactly; where gmsh meshes finer than asked, so that half the size does
+not at least double the cells, the size is halved again, up to three more times), r =
+min(2 p, 4) for the stiffnesses and centres (energy quantities of degree-p fields), r = p for
+the stresses' extremes (gradients).
 
 **Why h/2 and not p+1 on the same mesh** (both measured on the closed forms of
 tests/test_section_accuracy.py, J at mesh sizes 0.2 and 0.1, P1-P3; ratio = true error /

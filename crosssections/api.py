@@ -256,7 +256,20 @@ class Section:
             if size is None:  # a mesh read from a file has no size to halve
                 raise SpecError("mesh.file: a mesh read from a file has no error estimate "
                                 "(give the regions and mesh.size instead)")
-            self._finer = self.with_size(0.5 * size)
+            # gmsh may mesh finer than asked (a small section, a short edge, a tight curve):
+            # then half the asked size is barely finer and Richardson's factor, which needs a
+            # real refinement, would be wrong (a 1x2 rectangle at size 0.4 has 112 cells, at
+            # 0.2 128). Halve again until the cells at least double (rho >= sqrt 2), at most
+            # four times.
+            cells = self.smesh.num_cells_global()
+            fine = self.with_size(0.5 * size)
+            for _ in range(3):
+                if fine.smesh.num_cells_global() >= 2 * cells:
+                    break
+                size *= 0.5
+                fine.destroy()
+                fine = self.with_size(0.5 * size)
+            self._finer = fine
         return self._finer
 
     def detach_finer(self) -> Section:

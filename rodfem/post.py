@@ -128,25 +128,46 @@ def reactions(built, F_form, spin=None) -> list:
     return out
 
 
+def _at_quadrature_points(model, key: str, make) -> list[np.ndarray]:
+    """The vector UFL expressions ``make()`` (each of 3 components) at the quadrature points of
+    the rod's state, the rows aligned with ``state.s_q``: one stacked dolfinx Expression and one
+    quadrature space per set, compiled on first use and kept on the model under ``key`` (one
+    JIT lookup and one interpolation instead of one per expression: each lookup costs about
+    13 ms of a small run)."""
+    import basix.ufl
+    import dolfinx
+    import ufl
+
+    st = model.state
+    if not hasattr(model, key):
+        exprs = list(make())
+        k = 3 * len(exprs)
+        Q = dolfinx.fem.functionspace(model.mesh, basix.ufl.quadrature_element(
+            "interval", (k,), degree=st.qdeg, scheme="default"))
+        stacked = ufl.as_vector([e[i] for e in exprs for i in range(3)])
+        setattr(model, key, (Q, dolfinx.fem.Expression(
+            stacked, Q.element.interpolation_points())))
+    Q, ex = getattr(model, key)
+    f = dolfinx.fem.Function(Q)
+    f.interpolate(ex)
+    k = Q.dofmap.index_map_bs
+    a = f.x.array.reshape(-1, k)
+    return [a[:, i:i + 3] for i in range(0, k, 3)]
+
+
 def resultants(model) -> dict:
     """Contact force n and moment m (source 001 (6.26)) at the quadrature points, sorted by
     arc length: spatial components, section components (n_i = n . d_i), and the points'
     current positions."""
-    import dolfinx
-    st = model.state
-    if not hasattr(model, "_res_exprs"):
+    import ufl
+
+    def make():
         n, m = model.resultants()
         Lam = model.triad()
-        pts = st.Qv.element.interpolation_points()
-        import ufl
-        x = ufl.SpatialCoordinate(model.mesh) + model.u
-        model._res_exprs = [dolfinx.fem.Expression(e, pts)
-                            for e in (n, m, Lam.T * n, Lam.T * m, x)]
-    vals = []
-    for ex in model._res_exprs:
-        f = dolfinx.fem.Function(st.Qv)
-        f.interpolate(ex)
-        vals.append(f.x.array.reshape(-1, 3))
+        return n, m, Lam.T * n, Lam.T * m, ufl.SpatialCoordinate(model.mesh) + model.u
+
+    st = model.state
+    vals = _at_quadrature_points(model, "_res_exprs", make)
     nown = st.Qs.dofmap.index_map.size_local
     parts = model.mesh.comm.allgather((st.s_q[:nown], *[v[:nown] for v in vals]))
     s = np.concatenate([p[0] for p in parts])
@@ -155,18 +176,12 @@ def resultants(model) -> dict:
     keys = ("force", "moment", "force_section", "moment_section", "position")
     out = {"s": s[o].tolist(), **{k: a[o].tolist() for k, a in zip(keys, arrs)}}
     if model.warping is not None:
-        if not hasattr(model, "_warp_exprs"):
-            pts = st.Qs.element.interpolation_points()
-            model._warp_exprs = [dolfinx.fem.Expression(e, pts)
-                                 for e in (model.bimoment(), model.warping_torque(), model.alpha)]
-        wv = []
-        for ex in model._warp_exprs:
-            f = dolfinx.fem.Function(st.Qs)
-            f.interpolate(ex)
-            wv.append(f.x.array[:nown].copy())
-        parts = model.mesh.comm.allgather(wv)
+        w = _at_quadrature_points(model, "_warp_exprs", lambda: [ufl.as_vector(
+            [model.bimoment(), model.warping_torque(), model.alpha])])[0]
+        parts = model.mesh.comm.allgather(w[:nown])
+        w = np.concatenate(parts)[o]
         for k, i in (("bimoment", 0), ("warping_torque", 1), ("warping_amplitude", 2)):
-            out[k] = np.concatenate([p[i] for p in parts])[o].tolist()
+            out[k] = w[:, i].tolist()
     return out
 
 
@@ -174,16 +189,8 @@ def strains(model) -> dict:
     """The strains (eta, nu) of :meth:`rodfem.models.RodModel.strains` at the quadrature points,
     sorted by arc length (section components: eta = (shear 1, shear 2, extension), nu - nu0 =
     (bending 1, bending 2, twist)), gathered on every rank: ``s``, ``strain``, ``curvature``."""
-    import dolfinx
     st = model.state
-    if not hasattr(model, "_strain_exprs"):
-        pts = st.Qv.element.interpolation_points()
-        model._strain_exprs = [dolfinx.fem.Expression(e, pts) for e in model.strains()]
-    vals = []
-    for ex in model._strain_exprs:
-        f = dolfinx.fem.Function(st.Qv)
-        f.interpolate(ex)
-        vals.append(f.x.array.reshape(-1, 3))
+    vals = _at_quadrature_points(model, "_strain_exprs", model.strains)
     nown = st.Qs.dofmap.index_map.size_local
     parts = model.mesh.comm.allgather((st.s_q[:nown], *[v[:nown] for v in vals]))
     s = np.concatenate([p[0] for p in parts])

@@ -122,6 +122,22 @@ def test_rectangle_J_and_exact_geometry(size, order):
     assert e["method"] == "h/2" and e["mesh"]["cells"] > 3 * r.mesh.cells
 
 
+@pytest.mark.parametrize("order", [2, 3])
+def test_estimate_when_gmsh_meshes_finer_than_asked(order):
+    """A 1x2 rectangle at mesh.size 0.4 and 0.2 gives nearly the same mesh (gmsh: 112 and 128
+    cells), so a finer mesh of half the asked size is no refinement and Richardson's factor
+    was wrong (benchmarks/sections.py: estimate 0.23 of the true error at P3). The finer mesh
+    is halved again until the cells at least double: honest again."""
+    spec = {"materials": {"m": {"E": 1.0, "nu": 0.0}},
+            "regions": [{"material": "m", "shape": "rectangle", "width": 1.0, "height": 2.0}],
+            "mesh": {"size": 0.4, "order": order}}
+    r = analyze_spec(spec, analyses=["torsion"])
+    e = r.error_estimate
+    assert e["mesh"]["cells"] >= 2 * r.mesh.cells
+    true = abs(r.J - J_rectangle_series(1.0, 2.0)) / J_rectangle_series(1.0, 2.0)  # [TG] 109
+    assert 1 / FACTOR < _ratio(true, e["J"]) < FACTOR
+
+
 def test_rectangle_accuracy_1e6_reaches_the_closed_form():
     spec = section_spec(RECTANGLE, materials=MAT, size=0.2, order=2)
     spec["mesh"]["accuracy"] = 1e-6
