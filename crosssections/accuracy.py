@@ -271,7 +271,8 @@ def refine(section: Section, analyses: Iterable[str] | None, tol: float) -> dict
         nxt_size = h * 2.0 ** (-min(max(k, 4), 12) / 4)
         try:
             check_mesh_size(cur.spec, 0.5 * nxt_size, anisotropic=cur.anisotropic,
-                            force=cur.force, ranks=cur.comm.size)
+                            force=cur.force, ranks=cur.comm.size,
+                            measured=(cur.smesh.num_cells_global(), cur.mesh_size))
         except MeshSizeError as err:
             message = f"not reached: the next level would not fit in memory ({err})"
             break

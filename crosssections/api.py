@@ -188,7 +188,8 @@ class Section:
     """
 
     def __init__(self, spec: SectionSpec | Mapping[str, Any] | str | Path,
-                 comm: MPI.Comm | None = None, *, force: bool = False):
+                 comm: MPI.Comm | None = None, *, force: bool = False,
+                 measured: tuple[int, float] | None = None):
         comm = MPI.COMM_WORLD if comm is None else comm
         self.timings: dict[str, float] = {}
         t0 = time.perf_counter()
@@ -200,7 +201,8 @@ class Section:
             check_magnitudes(self.spec.materials, max(self.spec.characteristic_length(),
                                                       float(np.abs(b).max())))
             check_mesh_size(self.spec, self.spec.mesh.size or default_size(self.spec),
-                            anisotropic=self.anisotropic, force=force, ranks=comm.size)
+                            anisotropic=self.anisotropic, force=force, ranks=comm.size,
+                            measured=measured)
         if np.any(self.offset):
             local = translated_spec(self.spec, -self.offset)
         if comm.rank == 0:
@@ -246,7 +248,8 @@ class Section:
         from crosssections.accuracy import with_mesh_size
 
         spec = with_mesh_size(self.spec, size)
-        return Section(spec, self.comm, force=self.force)
+        measured = (self.smesh.num_cells_global(), self.mesh_size) if self.estimable else None
+        return Section(spec, self.comm, force=self.force, measured=measured)
 
     def finer(self) -> Section:
         """The h/2 section of the error estimate (built on first use and kept; destroyed with

@@ -241,6 +241,26 @@ class SkinPly(Shape):
     def min_feature(self) -> float:
         return self.d_in - self.d_out
 
+    def area_estimate(self) -> float:
+        """About the ply's area, for the mesh-size check (crosssections.checks): its thickness
+        times the length of the outer contour inside the sector (the bounding box of the
+        contour, the default, counts the whole airfoil for every ply: 58 times the cells of
+        the blade example)."""
+        C = self.geo.contour()
+        mid = 0.5 * (C + np.roll(C, -1, axis=0))
+        seg = np.linalg.norm(np.roll(C, -1, axis=0) - C, axis=1)
+        return float((self.d_in - self.d_out) * seg[_inside(mid, self.sector)].sum())
+
+
+def _inside(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Points inside a polygon (even-odd rule, ray casting along +x)."""
+    x, y = pts[:, 0][:, None], pts[:, 1][:, None]
+    a, b = poly, np.roll(poly, -1, axis=0)
+    crosses = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xi = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (np.count_nonzero(crosses & (x < xi), axis=1) % 2) == 1
+
 
 @dataclass(frozen=True, eq=False)
 class ClippedPolygon(Shape):

@@ -92,6 +92,9 @@ def _area(shape: Any) -> float:
     if isinstance(shape, Ellipse):
         a = math.pi * shape.a * shape.b
         return a - (math.pi * shape.inner[0] * shape.inner[1] if shape.inner else 0.0)
+    area = getattr(shape, "area_estimate", None)
+    if area is not None:
+        return float(area())
     b = shape.bbox()
     return abs((b[2] - b[0]) * (b[3] - b[1]))
 
@@ -111,10 +114,17 @@ def estimate_cells(spec: Any, size: float) -> int:
 
 
 def check_mesh_size(spec: Any, size: float, *, anisotropic: bool = False,
-                    force: bool = False, ranks: int = 1) -> int:
+                    force: bool = False, ranks: int = 1,
+                    measured: tuple[int, float] | None = None) -> int:
     """Refuse a generated mesh that would not fit in memory (unless ``force``); returns the
-    estimated cells."""
-    cells = estimate_cells(spec, size)
+    estimated cells. ``measured`` = (cells, size) of a mesh of the same section already made
+    (the error estimate's and the accuracy loop's finer meshes): the estimate then scales its
+    count, cells (size_m / size)^2, instead of the a priori area estimate (which takes the
+    bounding box of shapes it cannot measure)."""
+    if measured is not None and measured[0] > 0 and measured[1] > 0:
+        cells = int(measured[0] * (measured[1] / size) ** 2)
+    else:
+        cells = estimate_cells(spec, size)
     per = _BYTES_PER_CELL.get(spec.mesh.order, _BYTES_PER_CELL[3])
     if anisotropic:
         per *= _ANISOTROPIC_FACTOR

@@ -128,6 +128,22 @@ def test_a_huge_mesh_is_refused_before_meshing():
         assert estimate_cells(s.spec, 0.05) == pytest.approx(cells, rel=0.1)
 
 
+def test_the_mesh_estimate_of_a_blade_counts_its_plies_not_their_bounding_boxes():
+    """A blade's skin plies are thin strips along the airfoil: the area estimate is their
+    thickness times the contour inside their segment. The bounding box of each ply (the whole
+    airfoil) gave 422,149 cells for the blade example's 7,290 and refused its h/2 error
+    estimate for memory. Against gmsh's own count: within a factor 2 (the mesh of a thin ply
+    has extra cells across it); the finer mesh's check scales the measured count."""
+    from crosssections.cli import example_path
+
+    with Section(example_path("blade")) as s:
+        cells = s.smesh.num_cells_global()
+        size = s.mesh_size
+        assert 0.5 * cells < estimate_cells(s.spec, size) < 2 * cells
+        from crosssections.checks import check_mesh_size
+        assert check_mesh_size(s.spec, 0.5 * size, measured=(cells, size)) == 4 * cells
+
+
 def _cli(*argv):
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
