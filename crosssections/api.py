@@ -248,7 +248,8 @@ class Section:
         from crosssections.accuracy import with_mesh_size
 
         spec = with_mesh_size(self.spec, size)
-        measured = (self.smesh.num_cells_global(), self.mesh_size) if self.estimable else None
+        h = self.mesh_size
+        measured = (self.smesh.num_cells_global(), h) if self.estimable and h else None
         return Section(spec, self.comm, force=self.force, measured=measured)
 
     def finer(self) -> Section:
