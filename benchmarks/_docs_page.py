@@ -34,6 +34,7 @@ TITLES = {
     "solid": "The 3D solid (`benchmarks/solid.py`)",
     "rod_vs_3d": "The rod against the 3D solid (`benchmarks/rod_vs_3d.py`)",
     "rotating": "Rotating frames and Campbell diagrams (`benchmarks/rotating.py`)",
+    "throughput": "Many sections in one process (`benchmarks/throughput.py`)",
 }
 
 

@@ -130,6 +130,35 @@ def run_peer(case, mesh_size, n=64):
     return out
 
 
+def plot(rows, docs: bool) -> None:
+    """Analysis time against the error of J, one panel per section: ours per element order,
+    sectionproperties' (polygon circles of n = 64 and 256 sides) on the same axes."""
+    from _plots import figure_path, time_error_figure
+
+    colors = {1: "tab:blue", 2: "tab:orange", 3: "tab:green"}
+    panels = []
+    for case in ("rectangle", "circle", "channel"):
+        series = []
+        for order in (1, 2, 3):
+            rs = [r for r in rows if r["tool"] == "rodfem" and r["case"] == case
+                  and r["order"] == order]
+            if rs:
+                series.append({"label": f"rodfem P{order}", "times": [r["t_analysis"] for r in rs],
+                               "errors": [r["J_err"] for r in rs], "color": colors[order]})
+        for label in sorted({r["case"] for r in rows if r["tool"] == "sectionproperties"
+                             and r["case"].startswith(case)}):
+            rs = [r for r in rows if r["tool"] == "sectionproperties" and r["case"] == label]
+            series.append({"label": f"sectionproperties {label[len(case):] or ''}".strip(),
+                           "times": [r["t_analysis"] for r in rs],
+                           "errors": [r["J_err"] for r in rs], "marker": "s",
+                           "color": "tab:red" if label.endswith("256)") or label == case
+                           else "tab:purple"})
+        panels.append((f"{case}: J", series))
+    time_error_figure(figure_path("sections", docs), panels,
+                      "Sections: analysis time against the error of J (torsion and shear "
+                      "analyses)", xlabel="analysis time [s]", ylabel="relative error of J")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer mesh sizes")
@@ -248,6 +277,7 @@ def main():
                         line += (f"; process {pa['t_process']:.2f} s vs {bp['t_process']:.2f} s "
                                  f"({bp['t_process'] / pa['t_process']:.1f}x)")
                     print(line)
+    plot(rows, args.docs)
     # 50,000 cells, every analysis
     from crosssections import Section
 

@@ -27,8 +27,10 @@ The spec region (issue 4)::
   ends at the skin's inner surface (the skin takes the overlap).
 
 The ply pieces are OCC surfaces: the skin ply between depths d and d' of a segment is
-(inset(d) - inset(d')) n sector, where inset(d) is the airfoil offset inward by d (OCC
-``offsetCurve``, which trims the trailing edge) and the sector the segment's chordwise strip.
+(inset(d) - inset(d')) n sector, where inset(d) is the airfoil offset inward by d
+(:func:`crosssections.geometry.airfoil_inset`: each point along its bisector, the two surfaces
+cut where they cross before the trailing edge; OCC's ``offsetCurve`` failed for some chords and
+angles) and the sector the segment's chordwise strip.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from crosssections.errors import GeometryError, SpecError
-from crosssections.geometry import Shape, naca4_coordinates
+from crosssections.geometry import Shape, _occ_ring_surface, airfoil_inset, naca4_coordinates
 from crosssections.layup import (
     Layup,
     PlyPiece,
@@ -164,36 +166,29 @@ class BladeGeometry:
         return 0.5 * (np.interp(xc, self.upper[:, 0], self.upper[:, 1])
                       + np.interp(xc, self.lower[:, 0], self.lower[:, 1]))
 
-    def _loop(self, occ) -> int:
+    def _surface(self, occ, d: float) -> int:
+        """The OCC surface of the airfoil offset inward by d (d = 0: the airfoil itself),
+        by :func:`crosssections.geometry.airfoil_inset` for every depth alike."""
         U, L = self.xy(self.upper), self.xy(self.lower)
-        up = [occ.addPoint(float(x), float(y), 0.0) for x, y in U[::-1]]  # TE -> LE
-        lo = [up[-1]] + [occ.addPoint(float(x), float(y), 0.0) for x, y in L[1:-1]] + [up[0]]
-        return occ.addCurveLoop([occ.addSpline(up), occ.addSpline(lo)])
+        if d == 0.0:
+            up = [occ.addPoint(float(x), float(y), 0.0) for x, y in U[::-1]]  # TE -> LE
+            lo = [up[-1]] + [occ.addPoint(float(x), float(y), 0.0) for x, y in L[1:-1]]
+            return occ.addPlaneSurface([occ.addCurveLoop([occ.addSpline(up),
+                                                          occ.addSpline(lo + [up[0]])])])
+        return _occ_ring_surface(occ, *airfoil_inset(U, L, d))
 
     def inset(self, occ, d: float) -> int:
         """The OCC surface of the airfoil offset inward by d (built once per model)."""
         key = round(float(d), 15)
         if key in self.cache:
             return self.cache[key]
-        if "loop" not in self.cache:
-            self.cache["loop"] = self._loop(occ)
-            self.cache[0.0] = occ.addPlaneSurface([self.cache["loop"]])
+        if "area" not in self.cache:
+            self.cache[0.0] = self._surface(occ, 0.0)
             self.cache["area"] = occ.getMass(2, self.cache[0.0])
         if key == 0.0:
             return self.cache[0.0]
-        surf = None
-        for sign in (-1.0, 1.0):
-            try:
-                curves = occ.offsetCurve(self.cache["loop"], sign * d)
-                il = occ.addCurveLoop([t for dd, t in curves if dd == 1])
-                cand = occ.addPlaneSurface([il])
-            except Exception:  # OCC raises a generic Exception
-                continue
-            if occ.getMass(2, cand) < self.cache["area"]:
-                surf = cand
-                break
-            occ.remove([(2, cand)], recursive=True)
-        if surf is None:
+        surf = self._surface(occ, d)
+        if not occ.getMass(2, surf) < self.cache["area"]:
             raise GeometryError(f"the skin ({d:g} thick) leaves no hollow in the airfoil; "
                                 "make it thinner than half the airfoil's thickness")
         self.cache[key] = surf
@@ -203,7 +198,7 @@ class BladeGeometry:
         """Called by each piece after building; the last one removes the shared insets."""
         self.users -= 1
         if self.users <= 0 and self.cache:
-            tags = [(2, t) for k, t in self.cache.items() if k not in ("loop", "area")]
+            tags = [(2, t) for k, t in self.cache.items() if k != "area"]
             occ.remove(tags, recursive=True)
             self.cache.clear()
 

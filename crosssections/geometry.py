@@ -433,6 +433,93 @@ def naca4_coordinates(code: str, n: int = 80) -> tuple[np.ndarray, np.ndarray]:
     return upper, lower
 
 
+def _edge_crossing(R: np.ndarray, i: int, j: int) -> np.ndarray:
+    """The point where edges i and j of the closed polygon R cross (or, when they only touch,
+    the middle of their closest approach)."""
+    n = len(R)
+    a, b = R[i], R[(i + 1) % n]
+    c, e = R[j], R[(j + 1) % n]
+    r, q = b - a, e - c
+    den = r[0] * q[1] - r[1] * q[0]
+    if abs(den) > 1e-300:
+        t = ((c - a)[0] * q[1] - (c - a)[1] * q[0]) / den
+        if -1e-9 <= t <= 1 + 1e-9:
+            return a + min(max(t, 0.0), 1.0) * r
+    pts = [a, b, c, e]
+    return 0.5 * (min(pts, key=lambda p: float(np.linalg.norm(p - 0.5 * (c + e))))
+                  + min(pts[2:], key=lambda p: float(np.linalg.norm(p - 0.5 * (a + b)))))
+
+
+def _remove_loops(R: np.ndarray, corner: np.ndarray, tol: float):
+    """The closed polygon R without the small loops an inward offset makes where it passes a
+    centre of curvature (a sharp trailing edge, a tight leading edge): at each self-crossing
+    the polygon splits in two and the one of larger signed area stays, the crossing point a
+    corner. Returns (R, corner)."""
+    for _ in range(len(R)):
+        c = _crossings(R, tol)
+        if c is None:
+            break
+        i, j = c
+        P = _edge_crossing(R, i, j)
+        A = np.vstack([P, R[i + 1:j + 1]])
+        cA = np.r_[True, corner[i + 1:j + 1]]
+        B = np.vstack([R[j + 1:], R[:i + 1], P])
+        cB = np.r_[corner[j + 1:], corner[:i + 1], True]
+        R, corner = (A, cA) if polygon_area(A) > polygon_area(B) else (B, cB)
+    return R, corner
+
+
+def airfoil_inset(upper: np.ndarray, lower: np.ndarray, d: float,
+                  owner: str = "") -> tuple[np.ndarray, np.ndarray]:
+    """The airfoil of surfaces ``upper``, ``lower`` (points in place, leading edge first, both
+    ending at the trailing edge) offset inward by ``d``, as a closed counterclockwise polygon
+    and its corners: (points (n, 2), corner flags (n,)). Each point moves along the bisector of
+    its two edges' inward normals by d / cos(half the turning angle); where the offset passes a
+    centre of curvature (a sharp trailing edge; a leading edge whose radius is below d) the
+    loop it makes is cut off at the crossing, which becomes a corner (as are the turns of more
+    than 45 degrees, a blunt trailing edge's, and the leading edge, where the airfoil's own two
+    splines meet).
+
+    Computed here rather than with OCC's ``offsetCurve``, which fails ("Could not compute offset
+    curve") for some airfoils and depths and not for their neighbours (the blade example at
+    chord 2.0 m at 0 and 5 degrees but not at 3; at 1.5 m and 8.57 degrees), which made a valid
+    blade a "no hollow" error. Every depth of a section uses this one construction, so that
+    plies between two depths meet without slivers."""
+    scale = max(1.0, float(np.abs(upper).max()), float(np.abs(lower).max()))
+    sharp = np.linalg.norm(upper[-1] - lower[-1]) <= 1e-12 * scale
+    C = np.vstack([upper[::-1], lower[1:-1] if sharp else lower[1:]])  # TE, upper, LE, lower
+    e = np.roll(C, -1, axis=0) - C  # edge i: C[i] -> C[i+1]
+    e /= np.linalg.norm(e, axis=1)[:, None]
+    nrm = np.c_[-e[:, 1], e[:, 0]]  # left of a counterclockwise edge: inward
+    prev = np.roll(nrm, 1, axis=0)
+    bis = nrm + prev
+    bis /= np.linalg.norm(bis, axis=1)[:, None]
+    cos_half = np.clip(np.einsum("ij,ij->i", bis, nrm), 0.05, 1.0)
+    corner = np.einsum("ij,ij->i", nrm, prev) < math.cos(math.radians(45.0))
+    corner[len(upper) - 1] = True  # the leading edge joins two splines, as on the airfoil
+    R, corner = _remove_loops(C + (d / cos_half)[:, None] * bis, corner, 1e-10 * scale)
+    if not polygon_area(R) > 0 or not polygon_area(R) < polygon_area(C):
+        raise GeometryError(f"{owner + ': ' if owner else ''}the skin ({d:g} thick) leaves no "
+                            "hollow in the airfoil; make it thinner than half the airfoil's "
+                            "thickness")
+    return R, corner
+
+
+def _occ_ring_surface(occ, R: np.ndarray, corner: np.ndarray) -> int:
+    """An OCC plane surface bounded by the closed polygon R: splines between its corners
+    (lines where two corners are neighbours), one closed spline if it has none."""
+    tags = [occ.addPoint(float(x), float(y), 0.0) for x, y in R]
+    ks = list(np.flatnonzero(corner))
+    if not ks:
+        return occ.addPlaneSurface([occ.addCurveLoop([occ.addSpline(tags + [tags[0]])])])
+    n = len(R)
+    curves = []
+    for a, b in zip(ks, ks[1:] + [ks[0] + n]):
+        chain = [tags[k % n] for k in range(a, b + 1)]
+        curves.append(occ.addLine(*chain) if len(chain) == 2 else occ.addSpline(chain))
+    return occ.addPlaneSurface([occ.addCurveLoop(curves)])
+
+
 @dataclass(frozen=True)
 class Airfoil(Shape):
     """A solid or hollow airfoil from upper/lower surface points (leading edge first, unit chord
@@ -466,24 +553,13 @@ class Airfoil(Shape):
         s = occ.addPlaneSurface([loop])
         if self.wall_thickness is None:
             return [s]
-        area_out = occ.getMass(2, s)
-        inner = None
-        for sign in (-1.0, 1.0):
-            curves = occ.offsetCurve(loop, sign * self.wall_thickness)
-            try:
-                il = occ.addCurveLoop([t for d, t in curves if d == 1])
-                cand = occ.addPlaneSurface([il])
-            except Exception:  # OCC raises a generic Exception
-                continue
-            if occ.getMass(2, cand) < area_out:
-                inner = cand
-                break
-            occ.remove([(2, cand)], recursive=True)
-        if inner is None:
+        try:
+            ring = airfoil_inset(U, L, self.wall_thickness)
+        except GeometryError:
             raise GeometryError(
                 f"airfoil: the wall thickness {self.wall_thickness} leaves no hollow; make it "
-                "thinner than half the airfoil's thickness"
-            )
+                "thinner than half the airfoil's thickness") from None
+        inner = _occ_ring_surface(occ, *ring)
         out, _ = occ.cut([(2, s)], [(2, inner)])
         return [t for d, t in out if d == 2]
 

@@ -243,3 +243,32 @@ def test_lednicer_file_and_box_beam_builder(tmp_path):
     assert len(sp.regions) == 4 and {reg.fibre_angle for reg in sp.regions} == {20.0}
     with pytest.raises(SpecError, match="one of layup, layups"):
         box_beam(width=1.0, height=0.4)
+
+
+@pytest.mark.parametrize("chord, angle", [(2.0, 0.0), (2.0, 5.0), (1.5, 8.57), (0.45, 0.0)])
+def test_blade_builds_at_any_chord_and_twist(chord, angle):
+    """The blade example at chords and twists where OCC's offsetCurve failed ("Could not
+    compute offset curve", reported as "the skin leaves no hollow" for valid blades: chord 2.0
+    at 0 and 5 degrees, 1.5 at 8.57) and at 0.45 m, whose 21 mm spar-cap stack is deeper than
+    the leading edge's radius of curvature (1.1019 t^2 c = 16 mm for 18 % thickness, Abbott &
+    von Doenhoff sec. 6.4: the inward offset passes its centre of curvature there). A twist
+    turns the section rigidly, so EA and the mass per length do not change with it (exact);
+    the two meshes differ, so they agree to the sum of their error estimates (within the
+    honesty factor 3 of crosssections.accuracy)."""
+    from crosssections.cli import example_path
+    from crosssections.schema import load_yaml
+
+    def spec(a):
+        s = load_yaml(example_path("blade").read_text())
+        s["regions"][0].update(chord=chord, angle_deg=a)
+        s["mesh"] = {"size": 0.02 * chord / 1.5, "order": 2}
+        return s
+
+    out = []
+    for a in (angle, angle + 10.0):
+        with Section(spec(a)) as sec:
+            r = sec.results(["stiffness", "mass"])
+            out.append((r.stiffness_matrix[2, 2], r.mass_matrix[0, 0], r.error_estimate))
+    (ea0, m0, e0), (ea1, m1, e1) = out
+    assert abs(ea1 / ea0 - 1) <= 3 * (e0["stiffness_matrix"] + e1["stiffness_matrix"]) + 1e-12
+    assert abs(m1 / m0 - 1) <= 3 * (e0["mass_matrix"] + e1["mass_matrix"]) + 1e-12

@@ -1,0 +1,242 @@
+"""Benchmark: many sections in one process (issue 14, item 5), with sectionproperties' batch in
+the same run.
+
+    .venv/bin/python benchmarks/throughput.py [--quick] [--no-peers] [--only batch,blade] [--docs]
+
+**A batch of 20 sections.** Rectangles of width b = 1 and depths d = 1, 1.2, ..., 4.8 (E = 1,
+nu = 0), torsion and shear analyses (J, shear centre, shear stiffness; sectionproperties'
+geometric and warping analyses), the accuracy measured as the largest relative error of J over
+the batch against the series of Timoshenko & Goodier sec. 109 (summed to 1e-16 per term). Each
+row is one whole process over the 20 sections (imports, meshes, solves, output): ours is
+``python -m crosssections analyze s00.json ... s19.json --analyses torsion,shear --json-dir D``
+with ``mesh.error_estimate: false`` (sectionproperties gives no estimate; the default estimate
+adds about 1.3-3.8 times each analysis, benchmarks/sections.py), sectionproperties' is one
+Python process that loops over the 20 (``_sectionproperties_batch.py``, in ``.venv-peers``).
+Ours at P2 and P3 over mesh sizes, theirs (P2 triangles) over maximum cell areas. Then, for
+each accuracy from 1e-4 to 1e-7, the cheapest process of each tool reaching it and the ratio
+(goal: ours at least 10 times faster).
+
+**A 50-station blade.** The blade example (crosssections/examples/blade.yaml: NACA 4418, biax
+skins, UD spar caps, balsa-cored trailing edge, one sandwich web; orthotropic plies, so the
+fully coupled anisotropic analysis) at 50 stations whose chord tapers linearly from 2.0 m to
+0.6 m and whose twist goes from 12 to 0 degrees, the mesh size scaled with the chord (about 10k
+cells each), the 6x6 stiffness and the mass matrix per station, one process (goal: under a
+minute on this 2-core machine). There is no peer in the run (sectionproperties has no
+anisotropic 6x6; VABS and BECAS are not installable here). The error estimate of one station
+(the root) is reported from its own run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+DEPTHS = [1.0 + 0.2 * k for k in range(20)]
+
+
+def J_rectangle(a: float, b: float) -> float:
+    """[TG] sec. 109, a >= b: beta a b^3, the series summed to 1e-16 per term."""
+    a, b = max(a, b), min(a, b)
+    s, n = 0.0, 1
+    while True:
+        term = math.tanh(n * math.pi * a / (2 * b)) / n**5
+        s += term
+        if term < 1e-16:
+            break
+        n += 2
+    return a * b**3 / 3 * (1 - 192 * b / (math.pi**5 * a) * s)
+
+
+def ours_batch(size: float, order: int) -> dict:
+    """One process of the calculator over the 20 rectangles: its wall time and errors."""
+    with tempfile.TemporaryDirectory() as d:
+        files = []
+        for k, depth in enumerate(DEPTHS):
+            f = Path(d) / f"s{k:02d}.json"
+            f.write_text(json.dumps({
+                "materials": {"m": {"E": 1.0, "nu": 0.0}},
+                "regions": [{"material": "m", "shape": "rectangle", "width": 1.0,
+                             "height": depth}],
+                "mesh": {"size": size, "order": order, "error_estimate": False}}))
+            files.append(str(f))
+        out = Path(d) / "out"
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
+                        "torsion,shear", "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
+        dt = time.perf_counter() - t0
+        errs, cells = [], 0
+        for k, depth in enumerate(DEPTHS):
+            r = json.loads((out / f"s{k:02d}.json").read_text())
+            errs.append(abs(r["J"] / J_rectangle(1.0, depth) - 1))
+            cells += r["mesh"]["cells"]
+    return {"tool": "rodfem", "setting": f"P{order}, size {size:g}", "cells": cells,
+            "t_process": dt, "err": max(errs)}
+
+
+def peer_batch(area: float) -> dict:
+    from sections import PEERS
+
+    t0 = time.perf_counter()
+    p = subprocess.run([str(PEERS / "bin" / "python"),
+                        str(ROOT / "benchmarks" / "_sectionproperties_batch.py"),
+                        json.dumps({"mesh_size": area, "sections": [[1.0, d] for d in DEPTHS]})],
+                       capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr)
+    o = json.loads(p.stdout.strip().splitlines()[-1])
+    errs = [abs(s["J"] / J_rectangle(1.0, d) - 1) for s, d in zip(o["sections"], DEPTHS)]
+    return {"tool": "sectionproperties", "setting": f"P2, area {area:g}",
+            "cells": sum(s["cells"] for s in o["sections"]), "t_process": dt, "err": max(errs)}
+
+
+def batch(args) -> list[dict]:
+    from sections import ensure_peers
+
+    rows = []
+    ladders = {3: [0.4, 0.2, 0.1, 0.07, 0.05, 0.035], 2: [0.2, 0.1, 0.05, 0.025]}
+    if args.quick:
+        ladders = {3: [0.2, 0.1], 2: [0.1]}
+    ours_batch(0.5, 2)  # warm the form cache (the timings below are warm, as a user's are)
+    ours_batch(0.5, 3)
+    for order, sizes in ladders.items():
+        for h in sizes:
+            rows.append(ours_batch(h, order))
+            print(f"  # {rows[-1]}", flush=True)
+    if not args.no_peers and ensure_peers():
+        areas = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 5e-5] if not args.quick else [1e-2, 3e-3]
+        for a in areas:
+            rows.append(peer_batch(a))
+            print(f"  # {rows[-1]}", flush=True)
+            if rows[-1]["err"] < 1e-7 or rows[-1]["t_process"] > args.peer_budget:
+                break
+    print("\n### A batch of 20 rectangles (b = 1, d = 1 ... 4.8), one process each\n")
+    print("| tool | setting | cells (20 sections) | process [s] | max error of J |")
+    print("|------|---------|---------------------|-------------|----------------|")
+    for r in rows:
+        print(f"| {r['tool']} | {r['setting']} | {r['cells']} | {r['t_process']:.2f} | "
+              f"{r['err']:.2e} |")
+    print("\n### Equal accuracy: the cheapest process reaching the error\n")
+    print("| max error of J <= | rodfem [s] | sectionproperties [s] | speed-up |")
+    print("|-------------------|------------|-----------------------|----------|")
+    for tol in (1e-4, 1e-5, 1e-6, 1e-7):
+        a = [r for r in rows if r["tool"] == "rodfem" and r["err"] <= tol]
+        b = [r for r in rows if r["tool"] == "sectionproperties" and r["err"] <= tol]
+        ta = min(a, key=lambda r: r["t_process"]) if a else None
+        tb = min(b, key=lambda r: r["t_process"]) if b else None
+        fa = f"{ta['t_process']:.2f} ({ta['setting']})" if ta else "not reached"
+        fb = f"{tb['t_process']:.2f} ({tb['setting']})" if tb else "not reached in this run"
+        sp = f"{tb['t_process'] / ta['t_process']:.1f}x" if ta and tb else "-"
+        print(f"| {tol:.0e} | {fa} | {fb} | {sp} |")
+    return rows
+
+
+def plot(rows, docs: bool) -> None:
+    from _plots import figure_path, time_error_figure
+
+    series = []
+    for tool, order, color in (("rodfem", "P2", "tab:orange"), ("rodfem", "P3", "tab:green"),
+                               ("sectionproperties", "P2", "tab:red")):
+        rs = [r for r in rows if r["tool"] == tool and r["setting"].startswith(order)]
+        if rs:
+            series.append({"label": f"{tool} {order}", "times": [r["t_process"] for r in rs],
+                           "errors": [r["err"] for r in rs], "color": color,
+                           "marker": "s" if tool != "rodfem" else "o"})
+    time_error_figure(figure_path("throughput", docs),
+                      [("20 rectangles, one process", series)],
+                      "A batch of 20 sections: whole-process time against the largest error "
+                      "of J", xlabel="process time [s]", ylabel="max relative error of J",
+                      columns=1)
+
+
+def blade(args) -> None:
+    from crosssections.cli import example_path
+    from crosssections.schema import load_yaml
+
+    base = load_yaml(example_path("blade").read_text())
+    n = 8 if args.quick else 50
+    with tempfile.TemporaryDirectory() as d:
+        files = []
+        for i in range(n):
+            t = i / (n - 1)
+            chord = 2.0 + (0.6 - 2.0) * t
+            spec = json.loads(json.dumps(base))
+            spec["name"] = f"station{i:02d}"
+            reg = spec["regions"][0]
+            reg["chord"] = chord
+            reg["angle_deg"] = 12.0 * (1 - t)
+            spec["mesh"] = {"size": args.blade_size * chord / 1.5, "order": 2,
+                            "error_estimate": False}
+            f = Path(d) / f"station{i:02d}.json"
+            f.write_text(json.dumps(spec))
+            files.append(str(f))
+        out = Path(d) / "out"
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
+                        "stiffness,mass", "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
+        dt = time.perf_counter() - t0
+        res = [json.loads((out / f"station{i:02d}.json").read_text()) for i in range(n)]
+        cells = [r["mesh"]["cells"] for r in res]
+        tm = sum(r["timings"].get("mesh", 0.0) for r in res)
+        ta = sum(v for r in res for k, v in r["timings"].items()
+                 if k != "mesh" and not k.startswith("anisotropic_"))
+        # the root station with its error estimate (its own run)
+        f = files[0]
+        spec = json.loads(Path(f).read_text())
+        spec["mesh"]["error_estimate"] = True
+        Path(f).write_text(json.dumps(spec))
+        t1 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "crosssections", "analyze", f, "--analyses",
+                        "stiffness,mass", "--json", str(out / "root.json"), "-q"], check=True,
+                       cwd=ROOT)
+        t_root = time.perf_counter() - t1
+        root = json.loads((out / "root.json").read_text())
+    est = root.get("error_estimate") or {}
+    print(f"\n### A {n}-station blade, one process\n")
+    print("| stations | cells per station | process [s] | meshing [s] | analyses [s] | "
+          "per station [s] |")
+    print("|----------|-------------------|-------------|-------------|--------------|"
+          "-----------------|")
+    print(f"| {n} | {min(cells)}-{max(cells)} | {dt:.1f} | {tm:.1f} | {ta:.1f} | "
+          f"{dt / n:.2f} |")
+    nan = float("nan")
+    print(f"\nThe root station with its error estimate (h/2, its own process, {t_root:.1f} s): "
+          f"6x6 stiffness {est.get('stiffness_matrix', nan):.2e}, mass matrix "
+          f"{est.get('mass_matrix', nan):.2e}, largest {est.get('max') or nan:.2e}"
+          " (relative, crosssections.accuracy).")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="a few rows only")
+    ap.add_argument("--no-peers", action="store_true", help="skip sectionproperties")
+    ap.add_argument("--only", default="batch,blade", help="parts: batch, blade")
+    ap.add_argument("--peer-budget", type=float, default=300.0,
+                    help="stop refining sectionproperties' batch after a process this long [s]")
+    ap.add_argument("--blade-size", type=float, default=0.004,
+                    help="the blade's mesh size at a chord of 1.5 m (scaled with the chord)")
+    ap.add_argument("--docs", action="store_true",
+                    help="also write this output as the docs page docs/benchmarks/throughput.md")
+    args = ap.parse_args()
+    parts = set(args.only.split(","))
+    if "batch" in parts:
+        plot(batch(args), args.docs)
+    if "blade" in parts:
+        blade(args)
+
+
+if __name__ == "__main__":
+    from _docs_page import docs_page
+
+    with docs_page("throughput", __doc__):
+        main()
