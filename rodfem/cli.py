@@ -22,11 +22,10 @@ __all__ = ["main"]
 
 
 def _version() -> str:
+    from crosssections._stack import installed_version
     from rodfem import __version__
-    try:
-        from importlib.metadata import version
-        dx = version("fenics-dolfinx")
-    except Exception:  # not installed as a distribution: ask the module
+    dx = installed_version()
+    if dx is None:  # not installed as a distribution: ask the module
         try:
             import dolfinx
             dx = dolfinx.__version__

@@ -46,9 +46,11 @@ def test_import_checks_the_dolfinx_release(monkeypatch):
     that says what is installed and how to get 0.9 (crosssections._stack)."""
     import importlib.metadata as md
 
-    from crosssections._stack import check_dolfinx
+    from crosssections import _stack
+    from crosssections._stack import check_dolfinx, installed_version
     check_dolfinx("rodfem")  # the installed stack is 0.9
-    monkeypatch.setattr(md, "version", lambda name: "0.10.0")
+    assert installed_version() == md.version("fenics-dolfinx")  # what the metadata says
+    monkeypatch.setattr(_stack, "installed_version", lambda: "0.10.0")
     with pytest.raises(ImportError, match=r"written for dolfinx 0\.9\.x; .* has dolfinx 0\.10\.0"):
         check_dolfinx("rodfem")
 
