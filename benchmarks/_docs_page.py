@@ -35,6 +35,7 @@ TITLES = {
     "rod_vs_3d": "The rod against the 3D solid (`benchmarks/rod_vs_3d.py`)",
     "rotating": "Rotating frames and Campbell diagrams (`benchmarks/rotating.py`)",
     "throughput": "Many sections in one process (`benchmarks/throughput.py`)",
+    "dynamics": "Rods in motion: time against error (`benchmarks/dynamics.py`)",
 }
 
 

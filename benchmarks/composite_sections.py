@@ -129,6 +129,7 @@ def main(argv=None) -> int:
     if args.quick:
         cases = [(n, f, s[:2]) for n, f, s in cases]
     run(cus_spec(0.05))  # compile the forms (warm cache for the timed runs)
+    panels = []
     print(f"{'case':8s} {'size':>8s} {'cells':>7s} {'dofs':>8s} {'mesh s':>7s} {'analysis s':>10s}"
           f" {'change vs next finer: significant entries (worst), all/scale':>44s}  "
           "reference agreement")
@@ -146,6 +147,18 @@ def main(argv=None) -> int:
                 errs = [abs(K[ij] / v - 1) for ij, v in REFS[name].items()]
                 ref = f"max {100 * max(errs):.2f}% over {len(errs)} entries"
             print(f"{name:8s} {h:8.4g} {cells:7d} {p.dofs:8d} {tm:7.2f} {ta:10.2f} {ch}  {ref}")
+        Kf = rows[-1][1].stiffness_matrix
+        t = [r[2] + r[3] for r in rows[:-1]]
+        series = [{"label": "rodfem: change against the finest mesh (all entries / scale)",
+                   "times": t, "errors": [change(r[1].stiffness_matrix, Kf)[2] for r in rows[:-1]],
+                   "color": "tab:green", "annotate": [f"{r[0]} cells" for r in rows[:-1]]}]
+        if name in REFS:
+            series.append({"label": "rodfem: against VABS's published entries (largest; 4 digits)",
+                           "times": [r[2] + r[3] for r in rows],
+                           "errors": [max(abs(r[1].stiffness_matrix[ij] / v - 1)
+                                          for ij, v in REFS[name].items()) for r in rows],
+                           "color": "tab:red", "marker": "s"})
+        panels.append((f"{name}: 6x6 stiffness", series))
         if name == "blade":
             K = rows[-2][1].stiffness_matrix  # the ~20,000-cell row
             np.set_printoptions(precision=4, linewidth=140)
@@ -154,6 +167,12 @@ def main(argv=None) -> int:
             a = rows[-2][1]
             print(f"tension centre {a.tension_center}, shear centre {a.shear_center}, mass "
                   f"centre {a.mass_center}, mass {a.mass_per_length:.4g} kg/m")
+    from _plots import figure_path, time_error_figure
+
+    time_error_figure(figure_path("composite_sections", args.docs), panels,
+                      "Composite sections: mesh + analysis time against the error of the 6x6 "
+                      "(VABS's published entries: the same section's converged values)",
+                      xlabel="mesh + analysis time [s]", ylabel="relative error / change")
     return 0
 
 

@@ -1,6 +1,6 @@
 """Benchmark: rods in motion, run time against error.
 
-    .venv/bin/python benchmarks/dynamics.py [--quick] [--json OUT]
+    .venv/bin/python benchmarks/dynamics.py [--quick] [--json OUT] [--docs]
 
 Cases (times: the stepping alone, forms compiled before the clock starts; dofs: global):
 
@@ -213,6 +213,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json")
+    ap.add_argument("--docs", action="store_true",
+                    help="also write this output as the docs page docs/benchmarks/dynamics.md")
     a = ap.parse_args()
     # warm the form cache (compilation is not what is measured)
     for scheme in ("energy_momentum", "generalized_alpha"):
@@ -236,9 +238,38 @@ def main():
     print_rows(out["cost"], ["elements", "dofs", "static_us_per_newton_dof",
                              "dynamic_us_per_step_dof", "dynamic_us_per_newton_dof",
                              "newton_per_step"])
+    plot(out, a.docs)
     if a.json:
         pathlib.Path(a.json).write_text(json.dumps(out, indent=1, default=float))
 
 
+def plot(out, docs: bool) -> None:
+    """Stepping time against error per scheme: the spaghetti's state against dt/2, the
+    cantilever's frequency against rodfem.modal."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from _plots import figure_path, time_error_figure
+
+    panels = []
+    for key, err, title in (("spaghetti", "state_err_vs_dt/2",
+                             "flying spaghetti, tip at t = 30 against dt/2"),
+                            ("cantilever", "freq_err",
+                             "cantilever mode 1: frequency against the modal one")):
+        series = []
+        for case in dict.fromkeys(r["case"] for r in out[key]):
+            rs = [r for r in out[key] if r["case"] == case and r[err] == r[err]]
+            if rs:
+                series.append({"label": case.split(" ", 1)[1], "times": [r["wall_s"] for r in rs],
+                               "errors": [r[err] for r in rs],
+                               "annotate": [f"dt {r['dt']:.3g}" for r in rs]})
+        panels.append((title, series))
+    time_error_figure(figure_path("dynamics", docs), panels,
+                      "Rods in motion: stepping time against error", columns=2,
+                      xlabel="stepping wall time [s]")
+
+
 if __name__ == "__main__":
-    main()
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from _docs_page import docs_page
+
+    with docs_page("dynamics", __doc__):
+        main()

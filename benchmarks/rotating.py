@@ -205,8 +205,31 @@ def main():
     out["steps"] = step_table()
     print("### A time step in the rotating frame against the inertial hub (16 P2 elements)\n")
     table(out["steps"], ["case", "steps", "wall_s", "ms_per_step"])
+    plot(out["cantilever"], a.docs)
     if a.json:
         pathlib.Path(a.json).write_text(json.dumps(out, indent=1, default=float))
+
+
+def plot(rows, docs: bool) -> None:
+    """The Campbell sweep's wall time against the largest frequency error of each mode, P2 and
+    P3 (no peer publishes rotating-beam frequencies with run times: the reference is the
+    collocation solution of tests/reference_rotating.py)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from _plots import figure_path, time_error_figure
+
+    colors = {2: "tab:orange", 3: "tab:green"}
+    panels = []
+    for k in (1, 2, 3):
+        series = []
+        for deg in sorted({r["degree"] for r in rows}):
+            rs = [r for r in rows if r["degree"] == deg]
+            series.append({"label": f"rodfem P{deg}", "times": [r["wall_s"] for r in rs],
+                           "errors": [r[f"err_mode{k}"] for r in rs], "color": colors.get(deg),
+                           "annotate": [f"{r['elements']} el." for r in rs]})
+        panels.append((f"mode {k} (flap and lead-lag), lambda = 0..12", series))
+    time_error_figure(figure_path("rotating", docs), panels,
+                      "Rotating cantilever: Campbell sweep time against the largest frequency "
+                      "error", xlabel="sweep wall time [s]", ylabel="relative frequency error")
 
 
 if __name__ == "__main__":
