@@ -73,7 +73,9 @@ def time_error_figure(path: pathlib.Path, panels, title: str, *, columns: int = 
         ax.tick_params(labelsize=7)
         ax.grid(True, which="major", color="0.85", linewidth=0.6)
         ax.legend(fontsize=6.5, loc="best")
-    fig.suptitle(title, fontsize=10)
+    import textwrap
+
+    fig.suptitle("\n".join(textwrap.wrap(title, int(62 * cols))), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -2,7 +2,7 @@
 
 References: Abbott & von Doenhoff, Theory of Wing Sections (1959) sec. 6.4/6.6 (NACA 4- and
 5-digit airfoils: the 5-digit mean line has its maximum camber at P/20 of the chord); the
-foundation's hollow NACA airfoil (``naca4`` with ``wall_thickness``, the same OCC inward
+foundation's hollow NACA airfoil (``naca4`` with ``wall_thickness``, the same inward
 offset); the exact uniform stress of a homogeneous section under an axial force (sigma33 = N/A,
 turned into ply axes); OpenFAST BeamDyn's blade-file layout (its NREL 5MW example).
 """
@@ -53,8 +53,8 @@ def test_airfoil_file_selig_round_trip(tmp_path):
 
 def test_isotropic_blade_skin_is_the_hollow_airfoil():
     """A one-segment skin of one isotropic material is the foundation's hollow NACA 0012 of the
-    same wall (both offset the outer spline inward with OCC); same 6x6 to the discretisation
-    error (the blade's plies add interfaces)."""
+    same wall (both offset the outer surface inward by crosssections.geometry.airfoil_inset);
+    same 6x6 to the discretisation error (the blade's plies add interfaces)."""
     m = {"al": {"E": 70e9, "nu": 0.33, "rho": 2700.0}}
     ply = [{"material": "al", "thickness": 0.01}, {"material": "al", "thickness": 0.01}]
     blade = blade_section("0012", chord=1.0, pitch_axis=0.25,
