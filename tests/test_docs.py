@@ -213,3 +213,21 @@ def test_docs_build_without_gallery(tmp_path):
     # "source 001 (6.28)" in the text links to the bibliography
     html = (tmp_path / "html" / "theory" / "sections.html").read_text()
     assert 'bibliography.html#source-003' in html
+
+
+def test_gallery_sources_replace_an_executed_gallery(tmp_path):
+    """An executed gallery (``-m slow``) leaves the demos' output folder in the gallery sources;
+    regenerating them removed files only and failed on that folder (IsADirectoryError: the
+    default suite's docs build then failed on a machine that had run the slow checks)."""
+    sys.path.insert(0, str(DOCS / "_ext"))
+    import rodfem_docs
+
+    demos = tmp_path / "demos"
+    demos.mkdir()
+    (demos / "a.py").write_text("# # A demo\n#\n# What it shows.\n\nx = 1\n")
+    dest = tmp_path / "src"
+    (dest / "demo_out").mkdir(parents=True)
+    (dest / "demo_out" / "f.png").write_bytes(b"png")
+    (dest / "stale.py").write_text("")
+    rodfem_docs.write_gallery_sources(demos, dest, stored_outputs=tmp_path, executed=())
+    assert sorted(p.name for p in dest.iterdir()) == ["README.txt", "a.py"]

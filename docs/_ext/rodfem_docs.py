@@ -175,8 +175,11 @@ def write_gallery_sources(demos: Path, dest: Path, *, stored_outputs: Path,
             stored = f.read_text() if f.exists() else "(no stored output)"
         wanted[path.name] = convert_demo(path.read_text(), stored)
     for old in dest.iterdir():
-        if old.name not in wanted:
-            old.unlink()
+        if old.name not in wanted:  # a demo's output folder from an executed gallery too
+            if old.is_dir():
+                shutil.rmtree(old)
+            else:
+                old.unlink()
     for name, text in wanted.items():
         f = dest / name
         if not f.exists() or f.read_text() != text:
