@@ -6,7 +6,8 @@ the same run.
 **A batch of 20 sections.** Rectangles of width b = 1 and depths d = 1, 1.2, ..., 4.8 (E = 1,
 nu = 0), torsion and shear analyses (J, shear centre, shear stiffness; sectionproperties'
 geometric and warping analyses), the accuracy measured as the largest relative error of J over
-the batch against the series of Timoshenko & Goodier sec. 109 (summed to 1e-16 per term). Each
+the batch against the series of Timoshenko & Goodier sec. 109 (benchmarks/sections.py's
+J_rectangle). Each
 row is one whole process over the 20 sections (imports, meshes, solves, output): ours is
 ``python -m crosssections analyze s00.json ... s19.json --analyses torsion,shear --json-dir D``
 with ``mesh.error_estimate: false`` (sectionproperties gives no estimate; the default estimate
@@ -30,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import subprocess
 import sys
 import tempfile
@@ -44,21 +44,18 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 DEPTHS = [1.0 + 0.2 * k for k in range(20)]
 
 
-def J_rectangle(a: float, b: float) -> float:
-    """[TG] sec. 109, a >= b: beta a b^3, the series summed to 1e-16 per term."""
-    a, b = max(a, b), min(a, b)
-    s, n = 0.0, 1
-    while True:
-        term = math.tanh(n * math.pi * a / (2 * b)) / n**5
-        s += term
-        if term < 1e-16:
-            break
-        n += 2
-    return a * b**3 / 3 * (1 - 192 * b / (math.pi**5 * a) * s)
+def analyze(files: list[str], analyses: str, out: Path) -> float:
+    """One process of the calculator over ``files`` (``--json-dir out``): its wall time."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
+                    analyses, "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
+    return time.perf_counter() - t0
 
 
 def ours_batch(size: float, order: int) -> dict:
     """One process of the calculator over the 20 rectangles: its wall time and errors."""
+    from sections import J_rectangle  # [TG] sec. 109
+
     with tempfile.TemporaryDirectory() as d:
         files = []
         for k, depth in enumerate(DEPTHS):
@@ -70,10 +67,7 @@ def ours_batch(size: float, order: int) -> dict:
                 "mesh": {"size": size, "order": order, "error_estimate": False}}))
             files.append(str(f))
         out = Path(d) / "out"
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
-                        "torsion,shear", "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
-        dt = time.perf_counter() - t0
+        dt = analyze(files, "torsion,shear", out)
         errs, cells = [], 0
         for k, depth in enumerate(DEPTHS):
             r = json.loads((out / f"s{k:02d}.json").read_text())
@@ -94,6 +88,8 @@ def peer_batch(area: float) -> dict:
     dt = time.perf_counter() - t0
     if p.returncode != 0:
         raise RuntimeError(p.stderr)
+    from sections import J_rectangle  # [TG] sec. 109
+
     o = json.loads(p.stdout.strip().splitlines()[-1])
     errs = [abs(s["J"] / J_rectangle(1.0, d) - 1) for s, d in zip(o["sections"], DEPTHS)]
     return {"tool": "sectionproperties", "setting": f"P2, area {area:g}",
@@ -181,10 +177,7 @@ def blade(args) -> None:
             f.write_text(json.dumps(spec))
             files.append(str(f))
         out = Path(d) / "out"
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
-                        "stiffness,mass", "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
-        dt = time.perf_counter() - t0
+        dt = analyze(files, "stiffness,mass", out)
         res = [json.loads((out / f"station{i:02d}.json").read_text()) for i in range(n)]
         cells = [r["mesh"]["cells"] for r in res]
         tm = sum(r["timings"].get("mesh", 0.0) for r in res)

@@ -185,6 +185,8 @@ class Section:
             (0, 0) otherwise.
         force: build a mesh even when its size estimate exceeds this machine's memory
             (:func:`crosssections.checks.check_mesh_size`).
+        measured: (cells, size) of a mesh of the same section already made (the finer meshes
+            of the error estimate): the size check scales that count instead of estimating.
     """
 
     def __init__(self, spec: SectionSpec | Mapping[str, Any] | str | Path,

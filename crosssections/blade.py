@@ -44,7 +44,13 @@ from typing import Any
 import numpy as np
 
 from crosssections.errors import GeometryError, SpecError
-from crosssections.geometry import Shape, _occ_ring_surface, airfoil_inset, naca4_coordinates
+from crosssections.geometry import (
+    Shape,
+    _occ_ring_surface,
+    airfoil_inset,
+    naca4_coordinates,
+    occ_airfoil_surface,
+)
 from crosssections.layup import (
     Layup,
     PlyPiece,
@@ -171,34 +177,23 @@ class BladeGeometry:
         by :func:`crosssections.geometry.airfoil_inset` for every depth alike."""
         U, L = self.xy(self.upper), self.xy(self.lower)
         if d == 0.0:
-            up = [occ.addPoint(float(x), float(y), 0.0) for x, y in U[::-1]]  # TE -> LE
-            lo = [up[-1]] + [occ.addPoint(float(x), float(y), 0.0) for x, y in L[1:-1]]
-            return occ.addPlaneSurface([occ.addCurveLoop([occ.addSpline(up),
-                                                          occ.addSpline(lo + [up[0]])])])
+            return occ_airfoil_surface(occ, U, L)
         return _occ_ring_surface(occ, *airfoil_inset(U, L, d))
 
     def inset(self, occ, d: float) -> int:
         """The OCC surface of the airfoil offset inward by d (built once per model)."""
         key = round(float(d), 15)
-        if key in self.cache:
-            return self.cache[key]
-        if "area" not in self.cache:
+        if 0.0 not in self.cache:  # the airfoil itself first (the webs clip to it)
             self.cache[0.0] = self._surface(occ, 0.0)
-            self.cache["area"] = occ.getMass(2, self.cache[0.0])
-        if key == 0.0:
-            return self.cache[0.0]
-        surf = self._surface(occ, d)
-        if not occ.getMass(2, surf) < self.cache["area"]:
-            raise GeometryError(f"the skin ({d:g} thick) leaves no hollow in the airfoil; "
-                                "make it thinner than half the airfoil's thickness")
-        self.cache[key] = surf
-        return surf
+        if key not in self.cache:  # airfoil_inset refuses a depth that leaves no hollow
+            self.cache[key] = self._surface(occ, float(d))
+        return self.cache[key]
 
     def release(self, occ) -> None:
         """Called by each piece after building; the last one removes the shared insets."""
         self.users -= 1
         if self.users <= 0 and self.cache:
-            tags = [(2, t) for k, t in self.cache.items() if k != "area"]
+            tags = [(2, t) for t in self.cache.values()]
             occ.remove(tags, recursive=True)
             self.cache.clear()
 

@@ -505,6 +505,15 @@ def airfoil_inset(upper: np.ndarray, lower: np.ndarray, d: float,
     return R, corner
 
 
+def occ_airfoil_surface(occ, U: np.ndarray, L: np.ndarray) -> int:
+    """The OCC plane surface of an airfoil in place: a spline through the upper surface U and
+    one through the lower L (both leading edge first), meeting at the leading edge and at U's
+    trailing-edge point."""
+    up = [occ.addPoint(float(x), float(y), 0.0) for x, y in U[::-1]]  # TE -> LE
+    lo = [up[-1]] + [occ.addPoint(float(x), float(y), 0.0) for x, y in L[1:-1]] + [up[0]]
+    return occ.addPlaneSurface([occ.addCurveLoop([occ.addSpline(up), occ.addSpline(lo)])])
+
+
 def _occ_ring_surface(occ, R: np.ndarray, corner: np.ndarray) -> int:
     """An OCC plane surface bounded by the closed polygon R: splines between its corners
     (lines where two corners are neighbours), one closed spline if it has none."""
@@ -547,10 +556,7 @@ class Airfoil(Shape):
 
     def build(self, occ) -> list[int]:
         U, L = self._xy(self.upper), self._xy(self.lower)
-        up = [occ.addPoint(float(x), float(y), 0.0) for x, y in U[::-1]]  # TE -> LE
-        lo = [up[-1]] + [occ.addPoint(float(x), float(y), 0.0) for x, y in L[1:-1]] + [up[0]]
-        loop = occ.addCurveLoop([occ.addSpline(up), occ.addSpline(lo)])
-        s = occ.addPlaneSurface([loop])
+        s = occ_airfoil_surface(occ, U, L)
         if self.wall_thickness is None:
             return [s]
         try:
