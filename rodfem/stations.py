@@ -25,6 +25,7 @@ Constant) and a varying one (a Function).
 from __future__ import annotations
 
 import dataclasses
+import weakref
 from typing import Any
 
 import basix.ufl
@@ -108,12 +109,14 @@ def mass_ufl(state, mass, cache: dict | None = None):
     """The 6x6 mass as UFL for forms on ``state``: a Constant for a matrix, a quadrature
     Function for a :class:`StationTable` (one per state and table when ``cache`` is given)."""
     if isinstance(mass, StationTable):
+        # the entry keeps its state and table: an id is unique only while its object lives
         key = ("mass", id(state), id(mass))
-        if cache is not None and key in cache:
-            return cache[key]
+        hit = cache.get(key) if cache is not None else None
+        if hit is not None and hit[0] is state and hit[1] is mass:
+            return hit[2]
         f = matrix_field(state, mass, "mass")
         if cache is not None:
-            cache[key] = f
+            cache[key] = (state, mass, f)
         return f
     return dolfinx.fem.Constant(state.mesh, np.ascontiguousarray(mass, dtype=float))
 
@@ -132,14 +135,20 @@ class StationLaw(ConstitutiveLaw):
         for k, K in enumerate(table.values):
             check_stiffness(K, what=f"section.stations[{k}] stiffness")
         self.table = table
-        self._fields: dict[int, Any] = {}
+        # keyed by the state itself, weakly: one law serves the solves of an accuracy loop, and
+        # an id(state) of a freed state can come back for the next mesh's state
+        self._fields: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
 
     def _field(self, state):
-        f = self._fields.get(id(state))
+        f = self._fields.get(state)
         if f is None:
             f = matrix_field(state, self.table, "stiffness")
-            self._fields[id(state)] = f
+            self._fields[state] = f
         return f
+
+    def unbound(self) -> StationLaw:
+        """The same table with a cache of its own (rodfem.laws.ConstitutiveLaw.unbound)."""
+        return StationLaw(self.table)
 
     def energy(self, eta, nu, state):
         K = self._field(state)

@@ -149,3 +149,36 @@ def test_stations_refuse_what_they_cannot_do():
     with pytest.raises(SceneError, match="mass"):
         run_scene(rod({"stations": [{"s": 0.0, "stiffness": K}, {"s": 1.0, "stiffness": K}]},
                       analysis={"kind": "modal"}))
+
+
+def test_one_law_serves_successive_meshes(monkeypatch):
+    """An accuracy loop solves the same scene on finer meshes with one StationLaw: each state's
+    K(s) and mass must live on that state's mesh. (Keyed by id(state), the field of a freed state
+    came back for a new state at the same address: dolfinx's "IndexError: map::at" on a CI
+    machine.) Every id made equal here is the worst case of address reuse, on any machine."""
+    import gc
+
+    import rodfem.stations as stations_mod
+    from rodfem.build import build_triad
+    from rodfem.geometry import build_rod_mesh
+    from rodfem.state import RodState
+    from rodfem.stations import StationLaw, StationTable, mass_ufl
+
+    monkeypatch.setattr(stations_mod, "id", lambda obj: 1, raising=False)
+    cache: dict = {}
+
+    K0, _ = _matrices(UNIFORM)
+    K1, _ = _matrices({**UNIFORM, "EA": 0.5e4})
+    law = StationLaw(StationTable(s=[0.0, 1.0], values=[K0, K1]))
+    triad = build_triad({"centerline": {"kind": "straight", "start": [0, 0, 0], "end": [1, 0, 0]},
+                         "d1": [0, 1, 0]})
+    for n in (2, 3, 4, 5, 6, 7):
+        state = RodState(build_rod_mesh(triad, n, 2), qdeg=4)
+        K = law.stiffness_ufl(state)
+        assert K.function_space.mesh is state.mesh
+        assert mass_ufl(state, law.table, cache).function_space.mesh is state.mesh
+        # the linear table at the quadrature points: EA(s) = 1e4 (1 - s/2) [TAPER]
+        EA = K.x.array.reshape(-1, 6, 6)[:, 2, 2]
+        np.testing.assert_allclose(EA, 1e4 * (1 - 0.5 * np.asarray(state.s_q)), rtol=1e-12)
+        del state, K
+        gc.collect()

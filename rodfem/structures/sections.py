@@ -68,11 +68,12 @@ class CellwiseLaw(ConstitutiveLaw):
 
     def coefficient(self, mesh, fn, key=None):
         """fn(K) of each cell's 6x6 as a Constant or DG0 field (cached by ``key``)."""
-        if key is not None and key in self._cache:
-            return self._cache[key]
+        hit = self._cache.get(key) if key is not None else None
+        if hit is not None and hit[0] is mesh:  # a field of this mesh, never of an earlier one
+            return hit[1]
         c = cellwise(mesh, [fn(K) for K in self.matrices], self.cell_group)
         if key is not None:
-            self._cache[key] = c
+            self._cache[key] = (mesh, c)
         return c
 
     def energy(self, eta, nu, state):
