@@ -46,7 +46,7 @@ from __future__ import annotations
 import logging
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -80,6 +80,7 @@ from crosssections.checks import MeshSizeError, check_magnitudes, check_mesh_siz
 from crosssections.errors import SpecError
 from crosssections.frame import local_resultants, results_about_origin, stresses_about_origin
 from crosssections.geometry import Polygon
+from crosssections.lean import dataclass
 from crosssections.mesh import build_mesh, default_size
 from crosssections.placement import shift_mesh, spec_offset, translated_spec
 from crosssections.results import MeshInfo, SectionResults

@@ -20,13 +20,13 @@ against the blade's reference frame in your BeamDyn model.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from crosssections.analysis.anisotropic import rotation_transform
 from crosssections.errors import CrossSectionError, SpecError
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +59,7 @@ from crosssections.layup import (
     polyline_wall_pieces,
     resolve_layup,
 )
+from crosssections.lean import dataclass
 
 # Abbott & von Doenhoff, Theory of Wing Sections (1959), sec. 6.6: NACA 5-digit mean lines
 # (non-reflexed) for design lift coefficient 0.3: P -> (m, k1)

@@ -151,7 +151,14 @@ def form_cache_is_cold() -> bool:
     form (tens of seconds), later runs load them in milliseconds."""
     root = pathlib.Path(os.environ.get("XDG_CACHE_HOME", pathlib.Path.home() / ".cache"))
     cache = root / "fenics"
-    try:
-        return sum(1 for _ in cache.glob("*.so")) < 5
+    found = 0
+    try:  # stop at the fifth: globbing a warm cache of thousands of files took 33 ms a run
+        with os.scandir(cache) as entries:
+            for e in entries:
+                if e.name.endswith(".so"):
+                    found += 1
+                    if found >= 5:
+                        return False
     except OSError:
         return True
+    return True

@@ -18,12 +18,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
 
 from crosssections.errors import GeometryError
+from crosssections.lean import dataclass
 
 Point = tuple[float, float]
 

@@ -30,13 +30,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
 
 from crosssections.errors import GeometryError
 from crosssections.geometry import Ellipse, Polygon, Shape, _pos, _pt, check_simple_polygon
+from crosssections.lean import dataclass
 
 
 # ------------------------------------------------------------------------------------ plies

@@ -14,7 +14,6 @@ import dataclasses
 import logging
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 
 from mpi4py import MPI
@@ -26,6 +25,7 @@ import ufl
 import numpy as np
 
 from crosssections.errors import MeshError, SpecError
+from crosssections.lean import dataclass
 from crosssections.spec import SectionSpec
 
 log = logging.getLogger(__name__)

@@ -18,11 +18,12 @@ every picture is in the spec's axes. Matplotlib's Agg backend draws without a di
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from crosssections.lean import dataclass
 
 __all__ = ["SectionDrawing", "section_axes", "field_axes", "plies_axes", "save", "COLORS",
            "axis_label", "function_triangles"]

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from crosssections import lean
+
 __all__ = ["FAR", "MESH_SCALE", "frame_offset", "spec_offset", "translated_shape",
            "translated_spec", "shift_mesh", "meshing_scale", "scaled_spec"]
 
@@ -41,7 +43,7 @@ def spec_offset(spec) -> np.ndarray:
 
 
 # -- moving the geometry ---------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True, eq=False)
+@lean.dataclass(frozen=True, eq=False)
 class _Moved:
     """A shape mapped by x -> k x + d (built where it is, then scaled and translated by OCC):
     for shapes that do not hold their coordinates as plain arrays (blade plies)."""
@@ -96,7 +98,7 @@ def translated_shape(shape: Any, d: np.ndarray, k: float = 1.0) -> Any:
     return _Moved(shape, d, k)
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
+@lean.dataclass(frozen=True, eq=False)
 class _MovedTangent:
     """A ply's tangent field in moved coordinates: t(x) = inner(x - d)."""
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from functools import cached_property
 from typing import Any
 
@@ -36,6 +36,7 @@ from crosssections.analysis.shear import ShearProperties
 from crosssections.analysis.torsion import TorsionProperties
 from crosssections.analysis.warping import WarpingProperties
 from crosssections.analysis.weighted import WeightedProperties
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -32,12 +32,13 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 from typing import Any
 
 from crosssections.errors import CrossSectionError, SpecError
 from crosssections.geometry import Shape, shape_from
+from crosssections.lean import dataclass
 from crosssections.materials import Material, material_from
 from crosssections.schema import spec as sch
 from crosssections.schema.core import SchemaError

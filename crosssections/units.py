@@ -10,9 +10,9 @@ input error; nothing is converted.
 
 from __future__ import annotations
 
-import dataclasses
 import re
 
+from crosssections import lean
 from crosssections.schema.core import Invalid, Schema, key
 
 __all__ = ["Units", "label", "with_unit", "DIMENSIONS"]
@@ -22,7 +22,7 @@ DIMENSIONS = ("length", "force", "mass", "time")
 _SUP = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Units(Schema):
     """The units the numbers are in (labels only: nothing is converted)."""
 

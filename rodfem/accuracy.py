@@ -58,6 +58,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.numerics.rotations import log_so3
 from rodfem.schema import out as O
 
@@ -76,7 +77,7 @@ MAX_LEVELS = 10
 
 
 # -- the quantities of one run ---------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Quantity:
     """One estimated key of a run: its value as a vector and the scale of its relative error.
 
@@ -251,7 +252,7 @@ def richardson_estimate(qs: Sequence[dict[str, Quantity]], h: Sequence[float], *
 
 
 # -- the rods -------------------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class RodRun:
     """One solve of a rod scene: OUT, the scales of its quantities, its cost."""
 

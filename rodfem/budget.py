@@ -16,12 +16,12 @@ CG + GAMG took 3 GB at 1.4 M dofs.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import os
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 
 __all__ = ["Estimate", "estimate", "check", "machine_memory", "TIME_LIMIT"]
@@ -34,7 +34,7 @@ _NEWTON_PER_STEP = 5
 _BASE_BYTES = 4e8  # the Python process with dolfinx, PETSc and the form cache loaded
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Estimate:
     """What a scene will take (orders of magnitude)."""
 

@@ -25,6 +25,7 @@ from mpi4py import MPI
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 from rodfem.fluid import FluidLoad, body_force
 from rodfem.geometry import (
@@ -316,7 +317,7 @@ def _check_stations(sec, length: float) -> None:
                          f"{length:.6g}")
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class BuiltRod:
     """Everything a rod analysis needs: the parsed scene, the model and its problem."""
 

@@ -24,7 +24,6 @@ kept in the result.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 
@@ -33,6 +32,7 @@ from petsc4py import PETSc
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.gyroscopic import gyroscopic_forms, rotating_modes
 from rodfem.solver import solve_static
 
@@ -45,7 +45,7 @@ log = logging.getLogger("rodfem")
 MAC_WARN = 0.6
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class CampbellPointResult:
     """One speed: the tracked modes' frequencies (Hz, rotating frame), in the order of the
     sweep's labels, their MAC with the previous speed, their kinds here, the steady tip."""
@@ -59,7 +59,7 @@ class CampbellPointResult:
     unstable: tuple[float, ...] = ()
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class CampbellResult:
     """A Campbell sweep: ``labels`` (one per tracked mode), ``points`` (one per speed reached),
     ``converged`` (every speed reached), ``message``, ``newton_iterations``."""

@@ -51,12 +51,12 @@ The tow is solved as a static problem in two stages, still water, then the flow
 
 from __future__ import annotations
 
-import dataclasses
-
 import dolfinx
 import ufl
 
 import numpy as np
+
+from crosssections import lean
 
 __all__ = ["FluidLoad", "body_force", "has_flow", "EPS_REL"]
 
@@ -64,7 +64,7 @@ __all__ = ["FluidLoad", "body_force", "has_flow", "EPS_REL"]
 EPS_REL = 1e-9
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class FluidLoad:
     """A uniform flow's drag (1) and buoyancy on the whole rod (module docstring).
 

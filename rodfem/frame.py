@@ -60,7 +60,6 @@ relative inertia), for the time integrators.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import dolfinx
@@ -68,6 +67,7 @@ import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 
 __all__ = ["FrameSpec", "RotatingFrame", "frame_of_scene", "rpm_to_rad_s"]
@@ -78,7 +78,7 @@ def rpm_to_rad_s(rpm: float) -> float:
     return float(rpm) * 2.0 * math.pi / 60.0
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class FrameSpec:
     """A steadily rotating frame.
 

@@ -27,11 +27,11 @@ it.
 from __future__ import annotations
 
 import abc
-import dataclasses
 
 import numpy as np
 import numpy.typing as npt
 
+from crosssections import lean
 from rodfem.errors import GeometryError
 from rodfem.numerics.rotations import rotation_matrix
 
@@ -115,7 +115,7 @@ class Centerline(abc.ABC):
         return np.column_stack([d, np.cross(t0, d), t0])
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Straight(Centerline):
     """Straight segment from ``start`` to ``end``."""
 
@@ -148,7 +148,7 @@ class Straight(Centerline):
         return self._F0[:, 0]
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Arc(Centerline):
     """Circular arc: start point, unit tangent and in-plane normal (towards the centre) at the
     start."""
@@ -193,7 +193,7 @@ class Arc(Centerline):
         return self._b
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Helix(Centerline):
     """Circular helix about ``axis`` through ``center``:
     R(phi) = c + r (cos e1 + sin e2) + p phi/2pi a.
@@ -372,7 +372,7 @@ class PointsCurve(Centerline):
         return None
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class ReferenceTriad:
     """The reference triad D_i(s) = P0(s) E_i: a transported triad turned by a linear pretwist.
 
@@ -399,7 +399,7 @@ class ReferenceTriad:
         return np.einsum("nji,nj->ni", F, w)
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class RodMesh:
     """A rod mesh and the arc-length bookkeeping needed by the models.
 

@@ -40,7 +40,6 @@ Coriolis lag between its components).
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 
 import dolfinx
@@ -49,6 +48,7 @@ import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.numerics.eigen import quadratic_eigenpairs
 
 __all__ = ["GyroscopicForms", "RotatingModes", "rotating_modes", "gyroscopic_forms",
@@ -170,7 +170,7 @@ def gyroscopic_forms(problem) -> GyroscopicForms:
     return forms
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class RotatingModes:
     """Rotating-frame modes about a steady state.
 

@@ -21,13 +21,13 @@ Laws:
 from __future__ import annotations
 
 import copy
-import dataclasses
 from typing import ClassVar
 
 import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SectionError
 
 __all__ = ["ConstitutiveLaw", "QuadraticLaw", "OffsetLaw", "NonlinearLaw", "check_stiffness",
@@ -148,7 +148,7 @@ class QuadraticLaw(ConstitutiveLaw):
             self._c.value[:] = bending_scaled(self.K, beta)
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class OffsetLaw(ConstitutiveLaw):
     """Tension centre (x1n, x2n) and shear centre (x1s, x2s) offset from the centreline.
 
@@ -219,7 +219,7 @@ class OffsetLaw(ConstitutiveLaw):
                       + GA1 * g1**2 + GA2 * g2**2 + GJ * nu[2]**2)
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class NonlinearLaw(ConstitutiveLaw):
     """Source 002's strain energy W(e, k; alpha) of an isotropic rod under Kirchhoff's hypothesis.
 

@@ -43,13 +43,12 @@ as before.
 
 from __future__ import annotations
 
-import dataclasses
-
 import dolfinx
 import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 from rodfem.numerics.rotations import euler_matrix, exp_so3
 from rodfem.profiles import Pressure, Table, profile, window
@@ -88,7 +87,7 @@ def history_factor(history: History | None, t: float) -> float:
     return float(np.interp(t, h[:, 0], h[:, 1]))
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class Support:
     """Kinematic condition at arc length ``s``.
 
@@ -122,7 +121,7 @@ def _in_plane(force, moment, offset, axis: int) -> bool:
             and abs(offset[0]) == 0)
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class PointLoad:
     s: float
     force: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -142,7 +141,7 @@ class PointLoad:
         return _in_plane(self.force, self.moment, self.offset, axis)
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class DistributedLoad:
     """A force and a moment per unit reference length.
 
@@ -198,7 +197,7 @@ class DistributedLoad:
     indicator: object = None
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class Gravity:
     """Gravity g (acceleration, spatial) on the mass per length, acting at the mass centre."""
     g: tuple[float, float, float]

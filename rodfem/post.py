@@ -155,19 +155,30 @@ def _at_quadrature_points(model, key: str, make) -> list[np.ndarray]:
     return [a[:, i:i + 3] for i in range(0, k, 3)]
 
 
+def _post_fields(model) -> list[np.ndarray]:
+    """n, m, Lambda^T n, Lambda^T m, the current positions, eta and nu at the quadrature points:
+    one expression for :func:`resultants` and :func:`strains` (a run calls both; one JIT
+    lookup fewer, about 25 ms of a small run)."""
+    import ufl
+
+    def make():
+        n, m = model.resultants()
+        Lam = model.triad()
+        eta, nu = model.strains()
+        return (n, m, Lam.T * n, Lam.T * m, ufl.SpatialCoordinate(model.mesh) + model.u,
+                eta, nu)
+
+    return _at_quadrature_points(model, "_post_exprs", make)
+
+
 def resultants(model) -> dict:
     """Contact force n and moment m (source 001 (6.26)) at the quadrature points, sorted by
     arc length: spatial components, section components (n_i = n . d_i), and the points'
     current positions."""
     import ufl
 
-    def make():
-        n, m = model.resultants()
-        Lam = model.triad()
-        return n, m, Lam.T * n, Lam.T * m, ufl.SpatialCoordinate(model.mesh) + model.u
-
     st = model.state
-    vals = _at_quadrature_points(model, "_res_exprs", make)
+    vals = _post_fields(model)[:5]
     nown = st.Qs.dofmap.index_map.size_local
     parts = model.mesh.comm.allgather((st.s_q[:nown], *[v[:nown] for v in vals]))
     s = np.concatenate([p[0] for p in parts])
@@ -190,7 +201,7 @@ def strains(model) -> dict:
     sorted by arc length (section components: eta = (shear 1, shear 2, extension), nu - nu0 =
     (bending 1, bending 2, twist)), gathered on every rank: ``s``, ``strain``, ``curvature``."""
     st = model.state
-    vals = _at_quadrature_points(model, "_strain_exprs", model.strains)
+    vals = _post_fields(model)[5:]
     nown = st.Qs.dofmap.index_map.size_local
     parts = model.mesh.comm.allgather((st.s_q[:nown], *[v[:nown] for v in vals]))
     s = np.concatenate([p[0] for p in parts])

@@ -26,12 +26,12 @@ lengths the mesh needs vertices at).
 
 from __future__ import annotations
 
-import dataclasses
-
 import dolfinx
 import ufl
 
 import numpy as np
+
+from crosssections import lean
 
 __all__ = ["Table", "window", "profile", "Pressure"]
 
@@ -41,7 +41,7 @@ Table = tuple[tuple[float, tuple[float, float, float]], ...]
 History = tuple[tuple[float, float], ...]
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Pressure:
     """``pressure`` p per unit current length normal to the deformed rod in the plane normal to
     ``plane`` (module docstring): the follower force p n x r' per unit reference length."""

@@ -26,12 +26,12 @@ stiffness solve gives anyway) say that the section is open (a second section sol
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import pathlib
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SectionError
 from rodfem.laws import (
     ConstitutiveLaw,
@@ -59,7 +59,7 @@ SECTION_KEYS = {
 }
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class SectionData:
     """Constitutive law and inertia of a section.
 

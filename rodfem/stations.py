@@ -24,7 +24,6 @@ Constant) and a varying one (a Function).
 
 from __future__ import annotations
 
-import dataclasses
 import weakref
 from typing import Any
 
@@ -34,13 +33,14 @@ import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SectionError
 from rodfem.laws import ConstitutiveLaw, check_stiffness
 
 __all__ = ["StationTable", "StationLaw", "matrix_field", "mass_ufl", "mass_array"]
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class StationTable:
     """6x6 matrices at increasing arc lengths, interpolated linearly between them.
 

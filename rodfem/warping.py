@@ -41,8 +41,9 @@ lateral-torsional buckling, is stiffened by EGamma) and whenever a support says 
 
 from __future__ import annotations
 
-import dataclasses
 import math
+
+from crosssections import lean
 
 __all__ = ["WarpingSection", "AUTO_RATIO", "WARPING_CONDITIONS", "WARPING_MODELS",
            "open_thin_walled", "vlasov_cantilever"]
@@ -73,7 +74,7 @@ WARPING_MODELS = ("vlasov", "benscoter")
 AUTO_RATIO = 0.1
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class WarpingSection:
     """Warping data of a section (consistent units; section axes (s1, s2) = (d1, d2)).
 

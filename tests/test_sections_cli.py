@@ -229,6 +229,22 @@ def test_under_mpi_one_line_once_and_the_section_picture(tmp_path):
     assert not (tmp_path / "png" / "warping.png").exists()  # fields: serial runs only
 
 
+def test_the_form_cache_is_cold_below_five_compiled_forms(tmp_path, monkeypatch):
+    """form_cache_is_cold reads $XDG_CACHE_HOME/fenics: missing or under five compiled forms
+    (.so) is cold; from the fifth it is warm (and it stops looking there)."""
+    from crosssections import clikit
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert clikit.form_cache_is_cold()  # no fenics folder
+    cache = tmp_path / "fenics"
+    cache.mkdir()
+    for i in range(4):
+        (cache / f"libffcx_{i}.so").write_bytes(b"")
+        (cache / f"libffcx_{i}.c").write_bytes(b"")
+    assert clikit.form_cache_is_cold()
+    (cache / "libffcx_4.so").write_bytes(b"")
+    assert not clikit.form_cache_is_cold()
+
+
 def test_first_run_notice_comes_only_when_forms_are_compiled(tmp_path, monkeypatch):
     """On a machine with a cold form cache the calculator says, once, that it compiles the
     forms; a spec refused before any compilation still gets its one line, nothing else

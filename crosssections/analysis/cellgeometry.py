@@ -16,12 +16,12 @@ the global node numbers (so that connected parts and boundary loops can be found
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import basix
 import dolfinx
 
 import numpy as np
+
+from crosssections.lean import dataclass
 
 __all__ = ["GatheredCells", "gather_cells", "cell_moments", "sub_triangles", "facet_points",
            "facet_lengths", "components"]

@@ -30,7 +30,7 @@ by bisection on the monotone force balance to 1e-13 of the section's extent.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -42,6 +42,7 @@ from crosssections.analysis.cellgeometry import (
     facet_points,
     sub_triangles,
 )
+from crosssections.lean import dataclass
 
 Pair = tuple[float, float]
 PairPair = tuple[Pair, Pair]

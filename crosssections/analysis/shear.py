@@ -35,8 +35,6 @@ At nu = 0 both definitions give 5/6 (rectangle) and 6/7 (circle).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import dolfinx
 import ufl
 
@@ -46,6 +44,7 @@ from crosssections.analysis.discretisation import SectionDiscretisation
 from crosssections.analysis.forms import form
 from crosssections.analysis.torsion import TorsionProperties, p_vector
 from crosssections.analysis.weighted import WeightedProperties
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,6 @@ von Mises is sqrt(sigma33^2 + 3 |tau|^2).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 import dolfinx
 import ufl
@@ -26,6 +25,7 @@ from crosssections.analysis.shear import FlexureSolution, ShearProperties
 from crosssections.analysis.torsion import TorsionProperties, p_vector
 from crosssections.analysis.weighted import WeightedProperties
 from crosssections.errors import SpecError
+from crosssections.lean import dataclass
 
 RESULTANTS = ("N", "V1", "V2", "M1", "M2", "T")
 

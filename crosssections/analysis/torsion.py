@@ -19,12 +19,11 @@ torsional stress field for unit twist is tau_T = G (grad(phi) + p).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import dolfinx
 import ufl
 
 from crosssections.analysis.discretisation import SectionDiscretisation
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -25,14 +25,13 @@ Saint-Venant equation tested with phi_S gives int G grad(phi_S).p_S dA = -GD).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import dolfinx
 import ufl
 
 import numpy as np
 
 from crosssections.analysis.discretisation import SectionDiscretisation
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -10,11 +10,11 @@ about the mass centroid. E is each material's axial modulus.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from crosssections.analysis.discretisation import SectionDiscretisation
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -64,6 +64,7 @@ Derived values may be set in ``__post_init__`` (``object.__setattr__``).
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import keyword
 import math
 import re
@@ -71,6 +72,8 @@ import types
 import typing
 from collections.abc import Callable, Mapping
 from typing import Any, Literal, Union
+
+from crosssections.lean import dataclass as lean_dataclass
 
 __all__ = ["Schema", "SchemaError", "Invalid", "key", "constrain", "parse", "json_schema",
            "markdown_table", "describe_type", "to_data", "given", "fields_of", "input_name",
@@ -201,13 +204,54 @@ class Schema:
         return dataclasses.replace(self, **changes)  # type: ignore[type-var]
 
 
+# -- schema classes ------------------------------------------------------------------------------
+_SchemaT = typing.TypeVar("_SchemaT", bound=type)
+
+
+@typing.overload
+def schema_class(cls: _SchemaT, /) -> _SchemaT: ...
+@typing.overload
+def schema_class(*, kw_only: bool = False) -> Callable[[_SchemaT], _SchemaT]: ...
+
+
+@typing.dataclass_transform(frozen_default=True)
+def schema_class(cls: Any = None, /, *, kw_only: bool = False) -> Any:
+    """``@dataclasses.dataclass(frozen=True[, kw_only=True])`` for schema classes, made by
+    :func:`crosssections.lean.dataclass` (the same class, without compiling code per class)."""
+    wrap = lean_dataclass(frozen=True, kw_only=kw_only)
+    return wrap if cls is None else wrap(cls)
+
+
 # -- introspection ------------------------------------------------------------------------------
 _HINTS: dict[type, dict[str, Any]] = {}
 
 
+class _LazyNames(dict):
+    """Names an annotation may use that are imported on first lookup: a schema's
+    ``__schema_lazy__ = {"Spec": "crosssections.schema.spec:Spec"}`` keeps a large nested schema
+    out of the import of the one that embeds it until a value or the JSON Schema needs it (the
+    calculator's spec schema inside every scene schema: about 40 ms of each rod run)."""
+
+    def __init__(self, cls: type):
+        super().__init__()
+        self._where: dict[str, str] = {}
+        for base in reversed(cls.__mro__):
+            self._where.update(getattr(base, "__schema_lazy__", {}))
+
+    def __missing__(self, name: str) -> Any:
+        if name not in self._where:
+            raise KeyError(name)
+        module, _, attr = self._where[name].partition(":")
+        value = getattr(importlib.import_module(module), attr)
+        self[name] = value
+        return value
+
+
 def _hints(cls: type) -> dict[str, Any]:
     if cls not in _HINTS:
-        _HINTS[cls] = typing.get_type_hints(cls, include_extras=True)
+        lazy = any("__schema_lazy__" in vars(b) for b in cls.__mro__)
+        _HINTS[cls] = typing.get_type_hints(cls, localns=_LazyNames(cls) if lazy else None,
+                                            include_extras=True)
     return _HINTS[cls]
 
 

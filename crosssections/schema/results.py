@@ -17,9 +17,7 @@ extension, bending about s1, bending about s2, torsion), source 001 (6.28)-(6.32
 
 from __future__ import annotations
 
-import dataclasses
-
-from crosssections.schema.core import Schema, json_schema, key
+from crosssections.schema.core import Schema, json_schema, key, schema_class
 
 __all__ = ["MeshInfo", "WeightedDetails", "TorsionDetails", "ShearDetails", "WarpingDetails",
            "AnisotropicDetails", "DesignDetails", "Details", "Stresses", "PlyStresses",
@@ -46,7 +44,7 @@ def _extra():
     return key(default_factory=dict, doc=_EXTRA)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class MeshInfo(Schema):
     """The mesh and discretisation."""
 
@@ -61,7 +59,7 @@ class MeshInfo(Schema):
                      "diaphragms; shear factors then lose their single-section meaning)")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class WeightedDetails(Schema):
     """Geometric, modulus-weighted and mass-weighted properties (the `weighted` analysis)."""
 
@@ -91,7 +89,7 @@ class WeightedDetails(Schema):
     extra: dict = _extra()
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class TorsionDetails(Schema):
     """Saint-Venant torsion (the `torsion` analysis)."""
 
@@ -106,7 +104,7 @@ class TorsionDetails(Schema):
     extra: dict = _extra()
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ShearDetails(Schema):
     """Flexure: shear centre and shear stiffness (the `shear` analysis)."""
 
@@ -123,7 +121,7 @@ class ShearDetails(Schema):
     extra: dict = _extra()
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class WarpingDetails(Schema):
     """The warping function about the shear centre (the `warping` analysis)."""
 
@@ -140,7 +138,7 @@ class WarpingDetails(Schema):
     extra: dict = _extra()
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class AnisotropicDetails(Schema):
     """The fully coupled anisotropic analysis (Giavotto et al. 1983, ANBA's method)."""
 
@@ -196,7 +194,7 @@ _PC = ("[x1, x2] where the plastic neutral axes of bending about s1 (x2 = const)
 _PCP = "where the plastic neutral axes of bending about p1 and p2 cross"
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class DesignDetails(Schema):
     """Design properties (the `design` analysis): section moduli, plastic moduli, radii of
     gyration, perimeter."""
@@ -222,7 +220,7 @@ class DesignDetails(Schema):
     extra: dict = _extra()
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class Details(Schema):
     """Every field of every analysis that ran."""
 
@@ -236,7 +234,7 @@ class Details(Schema):
                                        "gyration, perimeter")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class Stresses(Schema):
     """Extreme stresses of one set of resultants (`--stress`, scalar analyses)."""
 
@@ -253,7 +251,7 @@ class Stresses(Schema):
     von_mises_max_at: Vec2 = key(doc=_AT, unit="length")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class PlyStresses(Schema):
     """Stresses and strains in each ply's material axes (`--stress`, anisotropic analysis)."""
 
@@ -270,7 +268,7 @@ class PlyStresses(Schema):
 _REL = "relative error estimate of `{}`"
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class EstimateMesh(Schema):
     """The other mesh solved for the estimate (``error_estimate.mesh``)."""
 
@@ -280,7 +278,7 @@ class EstimateMesh(Schema):
     size: float | None = key(None, doc="mesh size (half the result's)", unit="length")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ErrorEstimate(Schema):
     """Estimated discretisation errors of the results, relative, under the results' own keys
     (crosssections.accuracy): the same section meshed at half the size, Richardson's factor
@@ -328,7 +326,7 @@ class ErrorEstimate(Schema):
     note: str = key("", doc="what was not estimated and why")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class AccuracyLevel(Schema):
     """One mesh of the refinement (``accuracy.levels[*]``)."""
 
@@ -342,7 +340,7 @@ class AccuracyLevel(Schema):
                       unit="s")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class Accuracy(Schema):
     """Accuracy on demand (``mesh.accuracy``): the refinement that reached the tolerance."""
 
@@ -355,7 +353,7 @@ class Accuracy(Schema):
     message: str = key("", doc="why the tolerance was not reached")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class CalculatorOutput(Schema):
     """The calculator's JSON: the contract keys (issue 2), the details of every analysis and
     the mesh."""

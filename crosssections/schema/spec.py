@@ -30,12 +30,19 @@ and those errors name the key path too.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Iterator, Mapping
 from typing import Any, Literal
 
 from crosssections.errors import GeometryError, MaterialError, SpecError
-from crosssections.schema.core import Invalid, Schema, SchemaError, json_schema, key, parse
+from crosssections.schema.core import (
+    Invalid,
+    Schema,
+    SchemaError,
+    json_schema,
+    key,
+    parse,
+    schema_class,
+)
 from crosssections.schema.spec_layups import (
     WALLS,
     AirfoilRegion,
@@ -115,7 +122,7 @@ def spec_error(e: SchemaError) -> SchemaError:
 
 
 # -- mesh -----------------------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class MeshBlock(Schema):
     """How the section is meshed: generated from the regions (`size`, `order`, ...) or read from
     a `file` whose cell `tags` map to materials."""
@@ -203,7 +210,7 @@ def materials_of(spec: Spec) -> Iterator[tuple[str, str]]:
         yield f"mesh.tags.{tag}", name
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Spec(Schema):
     """A section: materials, regions (or a mesh file) and how to mesh it."""
 

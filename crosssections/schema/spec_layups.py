@@ -19,10 +19,9 @@ by the builders (:mod:`crosssections.layup`, :mod:`crosssections.blade`).
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Literal
 
-from crosssections.schema.core import Invalid, Schema, constrain, key
+from crosssections.schema.core import Invalid, Schema, constrain, key, schema_class
 from crosssections.schema.spec_shapes import DEGREE, LENGTH, BoxOutline, Vec2, _int_code
 
 __all__ = ["Ply", "Plies", "Layup", "BoxWallLayups", "BoxLayupRegion", "HollowCircleLayupRegion",
@@ -38,7 +37,7 @@ _HINTS = {"material": "a layup replaces material and thickness (each ply names i
           "fibre_angle_deg": "the plies give the fibre angles (their `angle_deg`)"}
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Ply(Schema):
     """One ply of a layup."""
 
@@ -67,7 +66,7 @@ def _one_layup(region, per: str) -> None:
         raise Invalid("", "needs a layup", f"give one layup, or {per}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class BoxWallLayups(Schema):
     """One layup per wall of a box, each from its outer surface inward."""
 
@@ -77,7 +76,7 @@ class BoxWallLayups(Schema):
     right: Layup = key(doc="the wall at +s1")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class BoxLayupRegion(BoxOutline):
     """A box whose walls are plies: one `layup`, or `layups` per wall; mitred corners."""
 
@@ -93,7 +92,7 @@ class BoxLayupRegion(BoxOutline):
         _one_layup(self, "layups per wall")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class HollowCircleLayupRegion(Schema):
     """A tube of concentric plies (t counterclockwise)."""
 
@@ -109,7 +108,7 @@ class HollowCircleLayupRegion(Schema):
     name: str = key("", doc="label (plots, messages, ply names)")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class _WallLine(Schema):
     shape: Literal["wall"] = key(doc="`wall`")
     points: Polyline = key(
@@ -123,7 +122,7 @@ class _WallLine(Schema):
         return len(self.points) - (0 if self.closed else 1)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class WallRegion(_WallLine):
     """A wall of one material and thickness along a polyline."""
 
@@ -137,7 +136,7 @@ class WallRegion(_WallLine):
                                  "angle", unit=DEGREE, aliases=("fibre_angle",))
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class WallLayupRegion(_WallLine):
     """A wall of plies along a polyline: one `layup`, or `layups` one per segment."""
 
@@ -157,7 +156,7 @@ class WallLayupRegion(_WallLine):
 
 
 # -- blade sections -----------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class AirfoilFile(Schema):
     """Coordinates from a Selig or Lednicer file (normalised to unit chord)."""
 
@@ -169,7 +168,7 @@ class AirfoilFile(Schema):
 AirfoilCoordinates = constrain(tuple[Vec2, ...], min_items=6)
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class AirfoilPoints(Schema):
     """Coordinates inline, in Selig order (trailing edge over the upper surface to the leading
     edge and back)."""
@@ -179,7 +178,7 @@ class AirfoilPoints(Schema):
     points: AirfoilCoordinates = key(doc="points [x, y] (any chord: normalised to unit chord)")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class SkinSegment(Schema):
     """A part of the skin between two chordwise positions, cut normal to the chord."""
 
@@ -195,7 +194,7 @@ class SkinSegment(Schema):
             raise Invalid("to", f"= {self.to:g} must be greater than from = {self.from_:g}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Web(Schema):
     """A straight shear web normal to the chord, ending at the skin's inner surface."""
 
@@ -208,7 +207,7 @@ class Web(Schema):
 SkinSegments = constrain(tuple[SkinSegment, ...], min_items=1)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class AirfoilRegion(Schema):
     """A composite blade section: an airfoil skin with layups by region, and shear webs."""
 

@@ -21,9 +21,7 @@ mass/length^3.
 
 from __future__ import annotations
 
-import dataclasses
-
-from crosssections.schema.core import Invalid, Schema, key
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 
 __all__ = ["IsotropicMaterial", "TransverselyIsotropicMaterial", "OrthotropicConstants",
            "OrthotropicMaterial", "AnisotropicMaterial", "Material", "MODULUS", "DENSITY"]
@@ -37,7 +35,7 @@ _FY_DOC = ("yield strength: the plastic moments Mp = int fy |d| dA and the plast
            "of the design analysis (every material of the section needs one)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class IsotropicMaterial(Schema):
     """Isotropic: any two of E, nu, G, and the density."""
 
@@ -60,7 +58,7 @@ class IsotropicMaterial(Schema):
                           f"{given or 'none'}", "give E and nu, E and G, or G and nu")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class TransverselyIsotropicMaterial(Schema):
     """Transversely isotropic about the rod axis (source 003 eq. (40)): E, nu, G along the axis,
     E_plane, nu_plane in the section plane."""
@@ -80,7 +78,7 @@ class TransverselyIsotropicMaterial(Schema):
     fy: float | None = key(None, gt=0, doc="axial " + _FY_DOC, unit=MODULUS, default_doc="none")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class OrthotropicConstants(Schema):
     """The nine constants in material axes: 1 the fibre, 2 transverse in the ply, 3 through the
     thickness; nu_ij is the strain in j under a stress in i (nu_ij / E_i = nu_ji / E_j)."""
@@ -96,7 +94,7 @@ class OrthotropicConstants(Schema):
     nu23: float = key(doc="Poisson ratio: strain in 3 under a stress in 2")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class OrthotropicMaterial(Schema):
     """Orthotropic in material axes (turned into the section by a fibre angle or a ply)."""
 
@@ -108,7 +106,7 @@ class OrthotropicMaterial(Schema):
     rho: float = key(0.0, ge=0, doc=_RHO_DOC, unit=DENSITY)
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class AnisotropicMaterial(Schema):
     """General anisotropic: the 6x6 Voigt stiffness in material axes (21 constants)."""
 

@@ -18,10 +18,9 @@ path to their errors.
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Literal
 
-from crosssections.schema.core import Invalid, Schema, constrain, key
+from crosssections.schema.core import Invalid, Schema, constrain, key, schema_class
 
 __all__ = ["Vec2", "Points", "LENGTH", "DEGREE", "RectangleShape", "CircleShape", "EllipseShape",
            "HollowCircleShape", "PolygonShape", "ISectionShape", "ChannelShape", "AngleShape",
@@ -53,7 +52,7 @@ def _int_code(value, digits: str) -> None:
 
 
 # -- the shapes' parameters ----------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class RectangleShape(Schema):
     """A rectangle of `width` along s1 and `height` along s2."""
 
@@ -66,7 +65,7 @@ class RectangleShape(Schema):
     angle_deg: float = key(0.0, doc=_TURN, unit=DEGREE)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class CircleShape(Schema):
     """A disk (OpenCASCADE's exact circle)."""
 
@@ -77,7 +76,7 @@ class CircleShape(Schema):
     center: Vec2 = key(_ORIGIN, doc=_CENTER, unit=LENGTH)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class EllipseShape(Schema):
     """An ellipse with semi-axis `a` along the direction `angle_deg`."""
 
@@ -90,7 +89,7 @@ class EllipseShape(Schema):
     angle_deg: float = key(0.0, doc="direction of `a`, counterclockwise from s1", unit=DEGREE)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class HollowCircleShape(Schema):
     """A tube: outer `radius`, and a wall `thickness` or an `inner_radius`."""
 
@@ -110,7 +109,7 @@ class HollowCircleShape(Schema):
                           "give the wall thickness or the inner radius")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class PolygonShape(Schema):
     """A simple polygon with optional polygonal holes (`shape: polygon`)."""
 
@@ -122,7 +121,7 @@ class PolygonShape(Schema):
     holes: Holes = key((), doc=_HOLES, unit=LENGTH)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class _Flanged(Schema):
     depth: float = key(gt=0, doc="overall depth along s2", unit=LENGTH)
     width: float = key(gt=0, doc="flange width along s1", unit=LENGTH)
@@ -132,7 +131,7 @@ class _Flanged(Schema):
     angle_deg: float = key(0.0, doc=_TURN, unit=DEGREE)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ISectionShape(_Flanged):
     """A doubly symmetric I: web along s2, flanges along s1."""
 
@@ -141,7 +140,7 @@ class ISectionShape(_Flanged):
     shape: Literal["i_section"] = key(doc="`i_section`")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ChannelShape(_Flanged):
     """A channel (C): web along s2 on the -s1 side, flanges towards +s1."""
 
@@ -150,7 +149,7 @@ class ChannelShape(_Flanged):
     shape: Literal["channel"] = key(doc="`channel`")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class AngleShape(Schema):
     """An equal-thickness angle (L): legs along +s1 and +s2 from the lower left corner."""
 
@@ -164,7 +163,7 @@ class AngleShape(Schema):
     angle_deg: float = key(0.0, doc=_TURN, unit=DEGREE)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class BoxOutline(Schema):
     """The outer rectangle of a box."""
 
@@ -175,7 +174,7 @@ class BoxOutline(Schema):
     angle_deg: float = key(0.0, doc=_TURN, unit=DEGREE)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class BoxShape(BoxOutline):
     """A rectangular tube of one wall thickness."""
 
@@ -184,7 +183,7 @@ class BoxShape(BoxOutline):
     thickness: float = key(gt=0, doc="wall thickness (or give a `layup`)", unit=LENGTH)
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class Naca4Shape(Schema):
     """A NACA 4-digit airfoil, solid or hollow (Abbott & von Doenhoff sec. 6.4)."""
 
@@ -216,7 +215,7 @@ SHAPE_SCHEMAS: dict[str, type] = {c.__schema_name__: c for c in Shape.__args__}
 
 
 # -- filled regions -----------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class FilledRegion(Schema):
     """The keys every filled region takes beside its geometry."""
 
@@ -230,7 +229,7 @@ class FilledRegion(Schema):
                                  "the rod", unit=DEGREE, aliases=("fibre_angle",))
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class PolygonRegion(FilledRegion):
     """A region given by its polygon: `polygon` (points in order) and optional `holes`."""
 
@@ -242,22 +241,22 @@ class PolygonRegion(FilledRegion):
     shape: Literal["polygon"] | None = key(None, doc="may say `polygon`")
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class RectangleRegion(FilledRegion, RectangleShape):
     """A rectangle of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class CircleRegion(FilledRegion, CircleShape):
     """A disk of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class EllipseRegion(FilledRegion, EllipseShape):
     """An ellipse of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class HollowCircleRegion(FilledRegion, HollowCircleShape):
     """A tube of one material (with a `layup`: see the layup regions)."""
 
@@ -266,31 +265,31 @@ class HollowCircleRegion(FilledRegion, HollowCircleShape):
                         "boxes and walls)"}
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class PolygonShapeRegion(FilledRegion, PolygonShape):
     """A polygon of one material (`shape: polygon`)."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ISectionRegion(FilledRegion, ISectionShape):
     """An I-section of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class ChannelRegion(FilledRegion, ChannelShape):
     """A channel of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class AngleRegion(FilledRegion, AngleShape):
     """An angle of one material."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class BoxRegion(FilledRegion, BoxShape):
     """A box of one material (with a `layup`: see the layup regions)."""
 
 
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class Naca4Region(FilledRegion, Naca4Shape):
     """A NACA 4-digit airfoil of one material."""

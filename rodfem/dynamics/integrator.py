@@ -42,7 +42,6 @@ load steps) and grows back to dt after easy steps; a step that fails for good st
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 
@@ -55,6 +54,7 @@ import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.dynamics.inertia import MassMatrix, kinetic_energy, momenta
 from rodfem.dynamics.settings import Damping
 from rodfem.solver import NewtonSolver, SolveInfo
@@ -330,7 +330,7 @@ class RodIntegrator:
         self.destroy()
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class TimeResult:
     converged: bool
     t: float

@@ -21,10 +21,9 @@ map (``rod.rotation: cayley``); :func:`rotation_for_scheme` tells the scene buil
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 
 __all__ = ["DynamicSettings", "Damping", "SCHEMES", "DYNAMIC_KEYS", "rotation_for_scheme",
@@ -36,7 +35,7 @@ DYNAMIC_KEYS = {"t_end", "dt", "scheme", "rho_inf", "output_every", "max_cuts", 
                 "damping"}
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Damping:
     """Rayleigh damping: ``mass`` alpha (1/time) times the momenta, ``stiffness`` beta (time)
     times the section stiffness acting on the strain rates."""
@@ -55,7 +54,7 @@ class Damping:
         return self.mass > 0 or self.stiffness > 0
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class DynamicSettings:
     """A checked ``analysis`` block of kind ``dynamic`` (module docstring; times in the scene's
     time unit, velocities in length/time, angular velocities in rad/time)."""

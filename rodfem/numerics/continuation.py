@@ -57,12 +57,13 @@ from __future__ import annotations
 import dataclasses
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
 from crosssections.blas import single_threaded_blas
+from crosssections.lean import dataclass
 from rodfem.numerics.linear import make_lu_ksp
 from rodfem.numerics.newton import NewtonReport, NewtonSolver
 from rodfem.numerics.timestepping import StepOutcome, StepPolicy, march

@@ -27,13 +27,13 @@ from __future__ import annotations
 
 import contextlib
 import logging
-from dataclasses import dataclass
 
 from petsc4py import PETSc
 
 import numpy as np
 
 from crosssections.blas import single_threaded_blas
+from crosssections.lean import dataclass
 from rodfem.numerics.linear import lu_package
 
 __all__ = ["EigenPairs", "generalized_eigenpairs", "quadratic_eigenpairs", "WHICH"]

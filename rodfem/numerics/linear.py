@@ -23,7 +23,6 @@ exposes these settings under its own keys subclasses and renames (``_error``, ``
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import ClassVar
 
 from mpi4py import MPI
@@ -31,6 +30,7 @@ from petsc4py import PETSc
 
 import dolfinx
 
+from crosssections.lean import dataclass
 from rodfem.errors import SolverSettingsError
 
 __all__ = ["LinearSolver", "lu_options", "lu_package", "make_lu_ksp", "rigid_body_modes",

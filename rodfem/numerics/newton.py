@@ -58,7 +58,7 @@ import contextlib
 import itertools
 import logging
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from petsc4py import PETSc
 
@@ -69,6 +69,7 @@ import ufl
 import numpy as np
 
 from crosssections.blas import single_threaded_blas
+from crosssections.lean import dataclass
 from rodfem.errors import SolverSettingsError
 from rodfem.numerics.linear import LinearSolver, lu_options, lu_package, rigid_body_modes
 

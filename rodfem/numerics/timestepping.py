@@ -45,9 +45,10 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, Protocol, runtime_checkable
 
+from crosssections.lean import dataclass
 from rodfem.numerics.newton import NewtonReport
 
 __all__ = ["Stepper", "StepPolicy", "StepOutcome", "MarchResult", "march"]

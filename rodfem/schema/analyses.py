@@ -3,17 +3,16 @@ analyses, and the rotating frame (:mod:`rodfem.schema.scene` gathers the whole s
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Literal
 
-from crosssections.schema.core import Invalid, Schema, key
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 from rodfem.schema.rod import _ORIGIN, Vec3
 
 __all__ = ["StaticAnalysis", "BucklingAnalysis", "ModalAnalysis", "CampbellAnalysis",
            "DynamicInitial", "DampingBlock", "DynamicAnalysis", "FrameBlock"]
 
 # -- analyses -----------------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class StaticAnalysis(Schema):
     """Load factor 0 -> 1 in steps (a failed step is halved), or arc-length continuation."""
 
@@ -51,7 +50,7 @@ class StaticAnalysis(Schema):
             raise Invalid("load_factors", f"must increase, got {list(lf)}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class BucklingAnalysis(Schema):
     """A static solve to a reference load, then linearised buckling about that state."""
 
@@ -63,7 +62,7 @@ class BucklingAnalysis(Schema):
                       "to the critical load of the nonlinear model)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class ModalAnalysis(Schema):
     """Natural frequencies and mode shapes about the state at `load_factor`."""
 
@@ -76,7 +75,7 @@ class ModalAnalysis(Schema):
                        unit="1/time^2")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class CampbellAnalysis(Schema):
     """In a rotating frame: the steady state and the rotating modes at each speed, modes
     tracked across speeds by their shapes (MAC): the Campbell diagram."""
@@ -101,7 +100,7 @@ class CampbellAnalysis(Schema):
             raise Invalid("rpm", f"must increase strictly, got {r}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class DynamicInitial(Schema):
     """The state at t = 0: the reference, or a static state, with a uniform velocity."""
 
@@ -113,7 +112,7 @@ class DynamicInitial(Schema):
     steps: int = key(1, ge=1, doc="load steps to that static state")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class DampingBlock(Schema):
     """Rayleigh damping."""
 
@@ -122,7 +121,7 @@ class DampingBlock(Schema):
                            "rates", unit="time")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class DynamicAnalysis(Schema):
     """Implicit time integration from t = 0 to t_end (rodfem.dynamics)."""
 
@@ -151,7 +150,7 @@ class DynamicAnalysis(Schema):
 
 
 # -- the rotating frame -------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class FrameBlock(Schema):
     """The scene is written in a frame rotating steadily about `origin` (rodfem.frame):
     static analyses find the steady state under the centrifugal loads, dynamic ones add the

@@ -3,10 +3,9 @@ pressure, fluid and towed-body loads (:mod:`rodfem.schema.scene` gathers the who
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Literal
 
-from crosssections.schema.core import Invalid, Schema, key
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 from rodfem.schema.rod import (
     _HISTORY_DOC,
     _ORIGIN,
@@ -23,7 +22,7 @@ __all__ = ["Support", "PointLoad", "DistributedLoad", "PressureLoad", "FluidBloc
            "BodyBlock", "BodyLoad", "GravityLoad", "Load", "Profile"]
 
 # -- supports and loads -------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Support(Schema):
     """A kinematic condition at one point of the rod."""
 
@@ -81,7 +80,7 @@ _OFFSET_DOC = ("[x1, x2] in the section axes: the force acts at r + x1 d1 + x2 d
                "moment about the centreline turns with the section")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class PointLoad(Schema):
     """A force and/or moment at a point (dead unless `follower: true`)."""
 
@@ -127,7 +126,7 @@ def _check_profile(value, name: str) -> None:
         raise Invalid(name, f"the table's arc lengths must increase strictly, got {s}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class DistributedLoad(Schema):
     """A force and/or moment per unit reference length: uniform or varying linearly, along the
     whole rod or a part [from, to] of it."""
@@ -159,7 +158,7 @@ class DistributedLoad(Schema):
             raise Invalid("offset", "moves the line where the force acts: give distributed too")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class PressureLoad(Schema):
     """A follower force per unit current length normal to the deformed rod in a plane (the
     hydrostatic pressure on a ring or an arch)."""
@@ -186,7 +185,7 @@ class PressureLoad(Schema):
             raise Invalid("plane", "must be a non-zero vector (the plane's normal)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class FluidBlock(Schema):
     """A uniform flow around the rod (steady tow: in the ship's frame, the flow is minus the
     tow velocity)."""
@@ -209,7 +208,7 @@ class FluidBlock(Schema):
             raise Invalid("diameter", "is needed by the drag (normal_drag, tangential_drag)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class FluidLoad(Schema):
     """Drag by the cross-flow principle and buoyancy of a uniform flow, on the whole rod."""
 
@@ -221,7 +220,7 @@ class FluidLoad(Schema):
     label: str | None = key(None, doc="name used in OUT")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class BodyBlock(Schema):
     """A towed body: drag along the flow and downward lift (source 003 (69))."""
 
@@ -235,7 +234,7 @@ class BodyBlock(Schema):
                                       default_doc="gravity made normal to the flow (downward)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class BodyLoad(Schema):
     """A towed body at a point: its drag and lift in the scene's `fluid` flow (a dead force
     that grows with the square of the flow's speed)."""
@@ -248,7 +247,7 @@ class BodyLoad(Schema):
     label: str | None = key(None, doc="name used in OUT")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class GravityLoad(Schema):
     """Gravity: force per length = mass per length x g, at the section's mass centre."""
 

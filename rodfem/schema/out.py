@@ -27,7 +27,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from crosssections.schema.core import Schema, json_schema, key, to_data
+from crosssections.schema.core import Schema, json_schema, key, schema_class, to_data
 
 __all__ = ["SectionAxes", "TipState", "StepRecord", "Reaction", "Failure", "Resultants",
            "SectionResultant", "ModeShape", "Buckling", "CampbellPoint", "RodOut", "JointOut",
@@ -45,7 +45,7 @@ def _null(default=None, **kw):
     return f
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class TipState(Schema):
     """The state at a point of the centreline (``tip``: s = L)."""
 
@@ -61,7 +61,7 @@ class TipState(Schema):
                                            unit="length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class StepRecord(Schema):
     """One converged step."""
 
@@ -87,7 +87,7 @@ class StepRecord(Schema):
                                            "each rod after the step")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Reaction(Schema):
     """What a support exerts on the rod (spatial components)."""
 
@@ -100,7 +100,7 @@ class Reaction(Schema):
     warping: str | None = key(None, doc="restrained warping: `fixed` or `free`")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Failure(Schema):
     """The failed attempt of a solve that did not converge."""
 
@@ -119,7 +119,7 @@ class Failure(Schema):
         object.__setattr__(self, "residual_norms", tuple(self.residuals))
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Resultants(Schema):
     """Contact force and moment along the rod (source 001 (6.26)), sorted by arc length."""
 
@@ -136,7 +136,7 @@ class Resultants(Schema):
     warping_amplitude: tuple[float, ...] | None = key(None, doc="restrained warping: alpha")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionResultant(Schema):
     """The force and moment that the part beyond a point exerts on the part before it."""
 
@@ -148,7 +148,7 @@ class SectionResultant(Schema):
                                     unit="force*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class ModeShape(Schema):
     """A natural mode (modal) or a buckling mode."""
 
@@ -170,7 +170,7 @@ class ModeShape(Schema):
         None, doc="modal: the rotation, mass-normalised")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Buckling(Schema):
     """Linearised buckling about a loaded state."""
 
@@ -180,7 +180,7 @@ class Buckling(Schema):
     iterations: tuple[float, ...] = key(doc="`refine`: the critical factor of each iteration")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class CampbellPoint(Schema):
     """The tracked modes at one speed of a Campbell sweep (rotating-frame frequencies)."""
 
@@ -200,7 +200,7 @@ class CampbellPoint(Schema):
                                           unit="1/time")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class TipPose(Schema):
     """Position and rotation of the tip."""
 
@@ -208,7 +208,7 @@ class TipPose(Schema):
     rotation: Mat3 = key(doc="P = Lambda Lambda0^T")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Energies(Schema):
     """Energies of the rod (MPI-reduced)."""
 
@@ -219,7 +219,7 @@ class Energies(Schema):
     total: float = key(doc="kinetic + strain - external work", unit="force*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Momenta(Schema):
     """Linear and angular momentum of the rod (angular about the origin, MPI-reduced)."""
 
@@ -227,7 +227,7 @@ class Momenta(Schema):
     angular: Vec3 = key(doc="angular momentum about the origin", unit="force*length*time")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class HistoryRecord(Schema):
     """One record of a dynamic run (every `output_every` steps)."""
 
@@ -238,7 +238,7 @@ class HistoryRecord(Schema):
     rods: dict[str, TipPose] | None = key(None, doc="scenes with `rods`: the end of each rod")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionAxes(Schema):
     """The section's axes at the start of the rod (global components): s1 = d1, s2 = d2."""
 
@@ -247,7 +247,7 @@ class SectionAxes(Schema):
     d3: Vec3 = key(doc="the rod's tangent")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class RodOut(Schema):
     """One rod of a structure (OUT `rods`): the single rod's keys, for that rod alone, by its
     own arc length."""
@@ -270,7 +270,7 @@ class RodOut(Schema):
     law: str = key("", doc="its section law")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class JointEndOut(Schema):
     """What a joint does to one rod it connects."""
 
@@ -281,7 +281,7 @@ class JointEndOut(Schema):
                        unit="force*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class JointOut(Schema):
     """A joint of a structure (OUT `joints`): the rods' equilibrium at it. The forces on the
     rods sum to the point load applied at the joint plus any support reaction there."""
@@ -297,7 +297,7 @@ class JointOut(Schema):
                                               "the reference configuration", unit="degree")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class TipEstimate(Schema):
     """Estimated relative errors of the tip (``error_estimate.tip``)."""
 
@@ -307,7 +307,7 @@ class TipEstimate(Schema):
                           "(or |tip.displacement| / L when the tip does not turn)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class EstimateEach(Schema):
     """Per-entry estimates of the listed quantities (``error_estimate.each``)."""
 
@@ -316,7 +316,7 @@ class EstimateEach(Schema):
                                                           "factor")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class EstimateMesh(Schema):
     """A discretisation the estimate solved (``error_estimate.meshes[*]``)."""
 
@@ -328,7 +328,7 @@ class EstimateMesh(Schema):
     axial_size: float | None = key(None, doc="solid: layer thickness", unit="length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class ErrorEstimate(Schema):
     """Estimated discretisation errors of this run's results, relative, mirroring their keys
     (``error_estimate``; rodfem.accuracy)."""
@@ -357,7 +357,7 @@ class ErrorEstimate(Schema):
     note: str = key("", doc="what was not estimated and why")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class AccuracyLevel(Schema):
     """One discretisation of the refinement (``accuracy.levels[*]``)."""
 
@@ -373,7 +373,7 @@ class AccuracyLevel(Schema):
                                    unit="length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Accuracy(Schema):
     """Accuracy on demand (``rod.accuracy`` / ``solid.accuracy``): the refinement that reached
     the tolerance."""
@@ -386,7 +386,7 @@ class Accuracy(Schema):
     message: str = key("", doc="why the tolerance was not reached")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Out(Schema):
     """The results of a scene (``--json OUT``)."""
 

@@ -4,10 +4,9 @@ gathers the whole scene)."""
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Literal
 
-from crosssections.schema.core import Invalid, Schema, key
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 
 __all__ = ["Vec2", "Vec3", "Matrix6", "DOFS", "Dof", "RodPoint", "At", "History",
            "StraightLine", "ArcLine", "HelixLine", "PointsLine", "Centerline", "RodBlock"]
@@ -20,7 +19,7 @@ Dof = Literal["ux", "uy", "uz", "rx", "ry", "rz"]
 _END = Literal["start", "end"]
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class RodPoint(Schema):
     """A point of one rod of a structure (scenes with `rods`): `{rod: NAME, s: S}` or
     `{rod: NAME, point: [x, y, z]}`."""
@@ -62,7 +61,7 @@ _ORIGIN = (0.0, 0.0, 0.0)
 
 
 # -- the rod: centreline, section orientation, discretisation -----------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class StraightLine(Schema):
     """A straight segment from ``start`` to ``end``."""
 
@@ -78,7 +77,7 @@ class StraightLine(Schema):
                           "needs start != end")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class ArcLine(Schema):
     """A circular arc; the normal at the start points towards the centre."""
 
@@ -92,7 +91,7 @@ class ArcLine(Schema):
     normal: Vec3 = key((0.0, 1.0, 0.0), doc="in-plane normal at the start, towards the centre")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class HelixLine(Schema):
     """A circular helix about ``axis`` through ``center``, starting at center + radius*radial."""
 
@@ -112,7 +111,7 @@ class HelixLine(Schema):
         "rotation-minimising frame")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class PointsLine(Schema):
     """A C2 cubic spline through the points (rotation-minimising frame)."""
 
@@ -130,7 +129,7 @@ class PointsLine(Schema):
 Centerline = StraightLine | ArcLine | HelixLine | PointsLine
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class RodBlock(Schema):
     """The rod: centreline, section orientation and discretisation."""
 

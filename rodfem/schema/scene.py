@@ -20,10 +20,9 @@ combinations, and re-exports every part (``rodfem.schema.scene.X`` for any of th
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Annotated, Any, Literal
 
-from crosssections.schema.core import Invalid, Schema, key
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 from crosssections.units import Units
 from rodfem.schema.analyses import (
     BucklingAnalysis,
@@ -90,7 +89,7 @@ __all__ = [
 ]
 
 # -- structures of several rods ---------------------------------------------------------------
-@dataclasses.dataclass(frozen=True, kw_only=True)
+@schema_class(kw_only=True)
 class RodsEntry(RodBlock):
     """One rod of a structure: the keys of `rod`, its name, and its own section and model."""
 
@@ -109,7 +108,7 @@ class RodsEntry(RodBlock):
 JointEnd = tuple[str, _END | float]
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Joint(Schema):
     """Rods meeting at one point: rigidly, through a hinge, or through a ball joint."""
 
@@ -140,7 +139,7 @@ class Joint(Schema):
 
 
 # -- output, solver, solid ----------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class OutputBlock(Schema):
     """Files to write (relative to `directory`)."""
 
@@ -169,7 +168,7 @@ class OutputBlock(Schema):
 LINE_SEARCHES = ("basic", "bt", "l2", "nleqerr")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SolverBlock(Schema):
     """Newton settings."""
 
@@ -187,7 +186,7 @@ class SolverBlock(Schema):
                           f"{self.line_search!r}{why}")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SolidBlock(Schema):
     """The 3D discretisation of `model: solid`."""
 
@@ -252,7 +251,7 @@ class SolidBlock(Schema):
 
 
 # -- the scene ----------------------------------------------------------------------------------
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class Scene(Schema):
     """One problem: a rod (or the same beam as a 3D solid), its section, supports, loads and
     the analysis."""

@@ -4,12 +4,16 @@ scene)."""
 
 from __future__ import annotations
 
-import dataclasses
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-from crosssections.schema.core import Invalid, Schema, key
-from crosssections.schema.spec import Spec
+from crosssections.schema.core import Invalid, Schema, key, schema_class
 from rodfem.schema.rod import Matrix6, Vec2, Vec3
+
+if TYPE_CHECKING:
+    from crosssections.schema.spec import Spec
+
+#: the calculator's spec schema is imported when a scene has a spec (or the JSON Schema is made)
+_LAZY_SPEC = {"Spec": "crosssections.schema.spec:Spec"}
 
 __all__ = ["SectionNumbers", "SectionMatrix", "SectionFile", "SectionSpec", "SectionNonlinear",
            "SectionStation", "SectionStations", "SectionBlock"]
@@ -19,7 +23,7 @@ _INERTIA_DOC = ("mass moments of inertia per unit length about d1, d2, d3; with 
                 "`mass_per_length` they make the mass matrix diag(mu, mu, mu, J1, J2, J3)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionNumbers(Schema):
     """Stiffness numbers: GA1/EI1 shear along and bending about d1, GA2/EI2 likewise d2."""
 
@@ -66,7 +70,7 @@ def _check_warping_keys(sec) -> None:
         raise Invalid("", f"gives {given} without EGamma (the warping constant)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionMatrix(Schema):
     """A full 6x6 stiffness about the centreline, order (eta1, eta2, eta3, nu1, nu2, nu3)."""
 
@@ -89,7 +93,7 @@ class SectionMatrix(Schema):
         _check_warping_keys(self)
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionFile(Schema):
     """A crosssections result JSON (has `stiffness_matrix`) or a calculator spec file (has
     `regions`), relative to the scene's folder."""
@@ -103,12 +107,13 @@ class SectionFile(Schema):
     rotary_inertia: Vec3 | None = key(None, ge=0, doc=_INERTIA_DOC, unit="mass*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionSpec(Schema):
     """A crosssections calculator spec inline, solved for what the analysis needs."""
 
     __schema_select__ = "spec"
     __schema_name__ = "spec"
+    __schema_lazy__ = _LAZY_SPEC
 
     spec: Spec = key(doc="a calculator spec (materials, regions, mesh), checked with the scene "
                      "(crosssections.schema.spec: `python -m crosssections schema`)")
@@ -117,7 +122,7 @@ class SectionSpec(Schema):
     rotary_inertia: Vec3 | None = key(None, ge=0, doc=_INERTIA_DOC, unit="mass*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionNonlinear(Schema):
     """Source 002's nonlinear energy W(e, k; alpha) (57)-(59) of an isotropic section."""
 
@@ -143,11 +148,12 @@ class SectionNonlinear(Schema):
     rotary_inertia: Vec3 | None = key(None, ge=0, doc=_INERTIA_DOC, unit="mass*length")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionStation(Schema):
     """One station of a section that varies along the rod: its arc length and its section."""
 
     __schema_name__ = "station"
+    __schema_lazy__ = _LAZY_SPEC
 
     s: float = key(ge=0, doc="arc length of the station", unit="length")
     spec: Spec | None = key(None, doc="a calculator spec inline (solved once)")
@@ -168,7 +174,7 @@ class SectionStation(Schema):
                           "mass)")
 
 
-@dataclasses.dataclass(frozen=True)
+@schema_class
 class SectionStations(Schema):
     """A section varying along the rod: 6x6 stiffness and mass interpolated linearly in s
     between stations (rodfem.stations), each spec solved once."""

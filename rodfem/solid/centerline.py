@@ -24,12 +24,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import ufl
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.errors import GeometryError
 from rodfem.geometry import Arc, ReferenceTriad, Straight, triad_from_rod_block
 from rodfem.geometry import Centerline as _Curve

@@ -24,7 +24,6 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 from mpi4py import MPI
 
@@ -34,6 +33,7 @@ from dolfinx.io import gmshio
 import gmsh
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.solid.centerline import Centerline
 from rodfem.solid.errors import SolidError, SolidInputError
 

@@ -14,10 +14,9 @@ with engineering shears. Each law states the quadrature degree its energy needs 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import ufl
 
+from crosssections.lean import dataclass
 from rodfem.solid.errors import SolidInputError
 
 __all__ = ["RegionMaterial", "Law", "LinearElastic", "StVenantKirchhoff", "NeoHookean", "LAWS",

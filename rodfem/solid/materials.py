@@ -10,10 +10,9 @@ calculator's materials (``crosssections.materials``) can be passed directly.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.solid.errors import SolidInputError
 
 __all__ = ["Isotropic", "Anisotropic", "as_material", "isotropic_constants", "isotropic_voigt"]

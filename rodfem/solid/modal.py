@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
 
 import dolfinx
 import dolfinx.fem.petsc as fem_petsc
@@ -27,6 +26,7 @@ import ufl
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.numerics.eigen import generalized_eigenpairs
 from rodfem.solid.errors import SolidConvergenceError, SolidInputError
 from rodfem.solid.laws import LinearElastic

@@ -39,7 +39,6 @@ import logging
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 
 from mpi4py import MPI
 from petsc4py import PETSc
@@ -50,6 +49,7 @@ import ufl
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.numerics import continuation as _cont
 from rodfem.solid.errors import SolidInputError
 from rodfem.solid.geometry import END, START, SolidMesh

@@ -11,12 +11,12 @@ import logging
 import math
 import pathlib
 import time
-from dataclasses import dataclass
 
 from mpi4py import MPI
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from crosssections.schema.core import to_data
 from rodfem.solid.errors import SolidInputError
 from rodfem.solid.geometry import build_solid

@@ -13,12 +13,12 @@ import logging
 import pathlib
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 from mpi4py import MPI
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from crosssections.schema.core import given, to_data
 from rodfem.schema import scene as sch
 from rodfem.solid.centerline import centerline_from_scene

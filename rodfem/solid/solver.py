@@ -15,7 +15,6 @@ solid's settings and names.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import ClassVar
 
 from petsc4py import PETSc
@@ -23,6 +22,7 @@ from petsc4py import PETSc
 import dolfinx
 import ufl
 
+from crosssections.lean import dataclass
 from rodfem.numerics import linear as _linear
 from rodfem.numerics import newton as _newton
 from rodfem.numerics.linear import rigid_body_modes

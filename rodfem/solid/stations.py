@@ -22,8 +22,6 @@ values are exact sums over the face's nodes with the weights ``w_j = int_face ph
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from mpi4py import MPI
 
 import dolfinx
@@ -31,6 +29,7 @@ import ufl
 
 import numpy as np
 
+from crosssections.lean import dataclass
 from rodfem.solid.geometry import END, START, STATION0, SolidMesh
 
 __all__ = ["Stations", "StationKinematics", "best_fit_rotation"]

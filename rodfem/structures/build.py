@@ -29,6 +29,7 @@ from mpi4py import MPI
 
 import numpy as np
 
+from crosssections import lean
 from crosssections.schema.core import to_data
 from rodfem.build import BuiltRod, build_triad, gravity_history, planar_plane
 from rodfem.errors import SceneError
@@ -56,7 +57,7 @@ SHARED_KEYS = ("degree", "rotation", "formulation", "quadrature_degree", "planar
                "warping_model")
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class RodInfo:
     """One rod of a built structure."""
 
@@ -70,7 +71,7 @@ class RodInfo:
     group: int              # its section group
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class JointInfo:
     """A joint of a built structure."""
 
@@ -82,7 +83,7 @@ class JointInfo:
     axis: tuple[float, float, float] | None = None
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class Structure:
     """The rods and joints of a built scene and their mesh (``single``: one kinked rod)."""
 

@@ -45,6 +45,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import GeometryError
 from rodfem.geometry import PointsCurve, ReferenceTriad, RodMesh
 from rodfem.numerics.rotations import rotation_matrix
@@ -58,7 +59,7 @@ CORNER_DEGREES = 5.0
 CORNER_RATIO = 3.0
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class Part:
     """One rod of a structure: name, reference triad, elements, and its sigma offset."""
 
@@ -72,7 +73,7 @@ class Part:
         return float(self.triad.curve.length)
 
 
-@dataclasses.dataclass(frozen=True)
+@lean.dataclass(frozen=True)
 class JointSpec:
     """Rod points that meet: ``ends`` = ((part index, arc length on that part), ...)."""
 
@@ -176,7 +177,7 @@ class PiecewiseTriad:
         return [p.triad.frame(np.array([0.0]))[0] for p in self.parts]
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class StructureMesh(RodMesh):
     """A :class:`~rodfem.geometry.RodMesh` of several rods (module docstring).
 

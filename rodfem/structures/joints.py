@@ -40,20 +40,19 @@ are held likewise.
 
 from __future__ import annotations
 
-import dataclasses
-
 import basix.ufl
 import dolfinx
 import ufl
 
 import numpy as np
 
+from crosssections import lean
 from rodfem.errors import SceneError
 
 __all__ = ["Releases", "assign_channels", "joint_state"]
 
 
-@dataclasses.dataclass
+@lean.dataclass
 class _Constraint:
     kind: str              # "tie" or "hinge"
     sigma: float           # canonical sigma of the vertex

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from mpi4py import MPI
@@ -40,6 +40,7 @@ from crosssections.analysis.matrices import check_spd, mass_matrix
 from crosssections.analysis.weighted import principal
 from crosssections.blas import single_threaded_blas
 from crosssections.errors import NotPositiveDefiniteError
+from crosssections.lean import dataclass
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 
 import dolfinx
 import ufl
@@ -44,6 +43,7 @@ import numpy as np
 
 from crosssections.analysis.forms import expression
 from crosssections.errors import MeshError
+from crosssections.lean import dataclass
 from crosssections.materials import fibre_axes_many, rotate_stiffness_many
 from crosssections.mesh import SectionMesh
 from crosssections.spec import SectionSpec

@@ -19,13 +19,14 @@ stresses.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
 from crosssections.analysis.anisotropic.operators import RESULTANTS
 from crosssections.analysis.discretisation import SectionDiscretisation
 from crosssections.blas import single_threaded_blas
+from crosssections.lean import dataclass
 
 #: the beam equilibrium theta' = Tr theta: m1' = n2, m2' = -n1
 TR = np.zeros((6, 6))

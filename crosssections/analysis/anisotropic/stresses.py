@@ -16,7 +16,6 @@ and strains they read.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 
 from mpi4py import MPI
 
@@ -30,6 +29,7 @@ from crosssections.analysis.anisotropic.saint_venant import UnitResultantSolutio
 from crosssections.analysis.discretisation import SectionDiscretisation
 from crosssections.analysis.forms import expression
 from crosssections.errors import SpecError
+from crosssections.lean import dataclass
 from crosssections.materials import stress_transform
 
 #: the resultants a load case names (forces n1 = V1, n2 = V2, n3 = N, moments m1 = M1,
