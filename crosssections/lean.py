@@ -117,12 +117,22 @@ def _repr(self: Any) -> str:
     return f"{type(self).__qualname__}({inner})"
 
 
-def _frozen_setattr(self: Any, name: str, value: Any) -> None:
-    raise dataclasses.FrozenInstanceError(f"cannot assign to field {name!r}")
+def _frozen(c: type) -> tuple[Callable, Callable]:
+    """``__setattr__`` and ``__delattr__`` of a frozen class, as ``dataclasses`` makes them: an
+    instance of the class itself refuses every attribute, one of a subclass its fields."""
+    names = frozenset(f.name for f in dataclasses.fields(c))  # type: ignore[arg-type]
 
+    def __setattr__(self: Any, name: str, value: Any) -> None:
+        if type(self) is c or name in names:
+            raise dataclasses.FrozenInstanceError(f"cannot assign to field {name!r}")
+        super(c, self).__setattr__(name, value)
 
-def _frozen_delattr(self: Any, name: str) -> None:
-    raise dataclasses.FrozenInstanceError(f"cannot delete field {name!r}")
+    def __delattr__(self: Any, name: str) -> None:
+        if type(self) is c or name in names:
+            raise dataclasses.FrozenInstanceError(f"cannot delete field {name!r}")
+        super(c, self).__delattr__(name)
+
+    return __setattr__, __delattr__
 
 
 def _make(cls: type, *, frozen: bool, eq: bool, repr: bool, kw_only: bool) -> type:
@@ -146,8 +156,9 @@ def _make(cls: type, *, frozen: bool, eq: bool, repr: bool, kw_only: bool) -> ty
         if "__hash__" not in own or own["__hash__"] is None:
             type.__setattr__(c, "__hash__", _hash if frozen else None)
     if frozen:
-        put("__setattr__", _frozen_setattr)
-        put("__delattr__", _frozen_delattr)
+        setattr_, delattr_ = _frozen(c)
+        put("__setattr__", setattr_)
+        put("__delattr__", delattr_)
     return c
 
 

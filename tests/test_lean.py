@@ -107,3 +107,18 @@ def test_pickle_and_copy_of_a_module_level_class():
     assert copy.copy(v) == v and copy.deepcopy(v) == v
     with pytest.raises(dataclasses.FrozenInstanceError):
         v.a = 2
+
+
+def test_a_plain_subclass_of_a_frozen_class_may_add_attributes():
+    """As with dataclasses: a frozen class's own instances refuse every attribute; an instance
+    of a plain subclass refuses the fields only."""
+    std, ours = _pair({"__annotations__": {"x": "float"}}, frozen=True)
+    for base in (std, ours):
+        sub = type("Sub", (base,), {})
+        v = sub(1.0)
+        v.extra = 2.0
+        assert v.extra == 2.0
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            v.x = 3.0
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            base(1.0).extra = 2.0
