@@ -135,8 +135,9 @@ class StationLaw(ConstitutiveLaw):
         for k, K in enumerate(table.values):
             check_stiffness(K, what=f"section.stations[{k}] stiffness")
         self.table = table
-        # keyed by the state itself, weakly: one law serves the solves of an accuracy loop, and
-        # an id(state) of a freed state can come back for the next mesh's state
+        # keyed by the state itself, weakly: one law (and its unbound() copies, which share this
+        # dict) serves the solves of an accuracy loop, and an id(state) of a freed state can
+        # come back for the next mesh's state
         self._fields: weakref.WeakKeyDictionary[Any, Any] = weakref.WeakKeyDictionary()
 
     def _field(self, state):
@@ -145,10 +146,6 @@ class StationLaw(ConstitutiveLaw):
             f = matrix_field(state, self.table, "stiffness")
             self._fields[state] = f
         return f
-
-    def unbound(self) -> StationLaw:
-        """The same table with a cache of its own (rodfem.laws.ConstitutiveLaw.unbound)."""
-        return StationLaw(self.table)
 
     def energy(self, eta, nu, state):
         K = self._field(state)
