@@ -7,7 +7,9 @@ its own scale, mirroring the OUT keys (``error_estimate.tip.position``, ``.tip.r
 ==========================  ===================================================================
 key                         relative to
 ==========================  ===================================================================
-``tip.position``            |tip.displacement| (the largest displacement if the tip is held)
+``tip.position``            |tip.displacement|; the largest displacement u_max of the run if the
+                            tip moves less than STILL_TIP u_max (held, or a centroid that only
+                            turns: a shaft in torsion), at least 1e-12 L
 ``tip.rotation``            the tip's rotation angle, at least |tip.displacement| / L
 ``reactions``               the stacked vector of every support's force / F_s and moment / M_s,
                             F_s = max(|F_i|, |M_i| / L), M_s = max(|M_i|, |F_i| L): one norm
@@ -68,6 +70,10 @@ __all__ = ["quantities", "pair_estimate", "richardson_estimate", "observed_order
 
 log = logging.getLogger("rodfem")
 
+#: a tip moving less than this fraction of the run's largest displacement is still: its position
+#: error is relative to that largest displacement, not to its own (round-off or discretisation
+#: noise: the solid shaft in torsion, whose tip centroid moves 1.4e-5 of the surface's rotation)
+STILL_TIP = 1e-3
 #: the analyses whose results are estimated (dynamic runs have no estimate)
 ESTIMABLE = ("static", "buckling", "modal")
 #: the rod accuracy loop stops (not reached) beyond this many elements ...
@@ -101,8 +107,8 @@ def quantities(out: dict, *, length: float, u_max: float,
     Args:
         length: the rod's length (the scale between forces and moments, displacements and
             rotations).
-        u_max: the largest displacement along the rod (the position scale of a tip that does
-            not move).
+        u_max: the largest displacement of the run (the position scale of a tip that moves less
+            than :data:`STILL_TIP` of it).
         rotation_reference: the tip rotation the rotation vectors are taken relative to (default:
             this run's).
     """
@@ -110,7 +116,7 @@ def quantities(out: dict, *, length: float, u_max: float,
     tip = out.get("tip")
     if tip is not None and u_max > 0:
         u = _norm(tip["displacement"])
-        scale = u if u > 1e-12 * u_max else u_max
+        scale = max(u if u >= STILL_TIP * u_max else u_max, 1e-12 * length)
         q["tip.position"] = Quantity(np.asarray(tip["position"], dtype=float), scale)
         P = np.asarray(tip["rotation"], dtype=float)
         R0 = P if rotation_reference is None else np.asarray(rotation_reference, dtype=float)

@@ -253,3 +253,20 @@ def test_accuracy_needs_the_estimate():
     sc["rod"].update(accuracy=1e-6, error_estimate=False)
     with pytest.raises(SceneError, match="accuracy"):
         run(sc)
+
+
+def test_the_position_scale_of_a_still_tip():
+    """rodfem.accuracy.quantities: a tip that moves less than STILL_TIP of the run's largest
+    displacement is measured against that largest displacement; one that moves is measured
+    against its own displacement; a run that does not move at all against 1e-12 L."""
+    from rodfem.accuracy import STILL_TIP
+
+    def q(u_tip, u_max, length=2.0):
+        out = {"tip": {"position": [length + u_tip, 0.0, 0.0], "displacement": [u_tip, 0, 0],
+                       "rotation": np.eye(3).tolist()}}
+        return quantities(out, length=length, u_max=u_max)["tip.position"].scale
+
+    assert q(0.3, 0.5) == 0.3  # a moving tip: its own displacement
+    assert q(0.5 * STILL_TIP, 1.0) == 1.0  # still: the largest displacement
+    assert q(2 * STILL_TIP, 1.0) == 2 * STILL_TIP
+    assert q(1e-20, 1e-20) == pytest.approx(2e-12)  # nothing moves: 1e-12 L

@@ -115,6 +115,21 @@ def test_default_accuracy_makes_a_reference_solution():
     assert abs(u[2] - w) / np.linalg.norm(u) < 1e-3
 
 
+def test_default_accuracy_of_a_shaft_in_torsion():
+    """[ST] with no size: the tip centroid stays put (only discretisation noise moves it), so its
+    position error is relative to the solid's largest displacement (the surface's turn, R theta;
+    rodfem.accuracy.STILL_TIP), not to the noise: the loop ends within four levels (20k dofs
+    here) with the twist within 1e-3 of T L / (G J). (Relative to the centroid's own noise, the
+    estimate was 409 at size 0.5 and the loop refined to 1e6 dofs without reaching 1e-3.)"""
+    sc, angle = shaft()
+    out = run_scene(sc)
+    acc = out["accuracy"]
+    assert acc["reached"] and len(acc["levels"]) <= 4 and out["dofs"] < 30000, acc
+    assert out["error_estimate"]["tip"]["position"] < 1e-3
+    th = np.linalg.norm(log_so3(np.asarray(out["tip"]["rotation"])))
+    assert abs(th - angle) / angle < 1e-3
+
+
 def test_accuracy_needs_the_estimate():
     from rodfem.solid import SolidInputError
     sc, _ = cantilever(size=0.5, accuracy=1e-3, error_estimate=False)

@@ -525,6 +525,15 @@ class SolidModel:
         """Set the load factor (every load is proportional to it)."""
         self.lam.value = lam
 
+    def max_displacement(self) -> float:
+        """The largest |u| at the displacement's nodes, over all ranks: the motion scale of the
+        run (a section that only turns moves its surface by angle x radius, its centroid not at
+        all; :data:`rodfem.accuracy.STILL_TIP`)."""
+        n = self.V.dofmap.index_map.size_local
+        u = self.u.x.array[:3 * n].reshape(-1, 3)
+        local = float(np.linalg.norm(u, axis=1).max()) if n else 0.0
+        return float(self.mesh.comm.allreduce(local, op=MPI.MAX))
+
     def commit(self, lam: float) -> None:
         """After a converged step (the solid keeps no history beyond u)."""
         self.lam_n = float(lam)

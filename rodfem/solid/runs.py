@@ -65,8 +65,9 @@ def _write_outputs(model, scene, data: dict, out_dir) -> dict:
 
 @dataclass(frozen=True)
 class MeshRun:
-    """One mesh of a scene solved: OUT, the largest station displacement (the position scale of
-    a tip that does not move), dofs, the mesh sizes used and the seconds it took."""
+    """One mesh of a scene solved: OUT, the largest displacement of the solid (the position
+    scale of a tip that does not move: :data:`rodfem.accuracy.STILL_TIP`), dofs, the mesh sizes
+    used and the seconds it took."""
 
     out: dict
     u_max: float
@@ -221,7 +222,8 @@ def solve_mesh(su, *, comm: MPI.Comm = MPI.COMM_WORLD, scale: float = 1.0,
                        if files is True else {})
     u_max = 0.0
     if kind == "static":
-        u_max = float(np.linalg.norm(kin.mean_displacement, axis=1).max())
+        u_max = max(float(np.linalg.norm(kin.mean_displacement, axis=1).max()),
+                    model.max_displacement())
     t_end = time.perf_counter()
     if files != "defer":
         model.destroy()
