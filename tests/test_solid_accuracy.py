@@ -7,8 +7,8 @@ above the difference between 3D elasticity and the closed form:
 - [TB0] Timoshenko's cantilever at nu = 0, k = 5/6 (exact for the rectangle at nu = 0 up to the
   end zones; tests/test_solid_cantilever.py): w = P L^3 / (3 E I) + P L / (k G A). 3D elasticity
   differs from it by about +7e-5 at L/h = 5 (the converged 3D value of benchmarks/solid.py's
-  accuracy rows): the meshes here have discretisation errors of 4e-5 to 1e-3, and the true error
-  is taken against the closed form as it is (the 7e-5 included).
+  accuracy rows), +1e-5 at L/h = 10: where the mesh's error is not well above that, the true
+  error is taken against a 3D solve at half the size in the same test.
 - [ST] The circular shaft in torsion: twist T L / (G J), J = pi R^4 / 2 (Saint-Venant; the
   linear end traction is the exact stress and the circle does not warp: only the mesh's error
   remains; tests/test_solid_torsion.py).
@@ -89,17 +89,35 @@ def test_estimate_of_the_nu0_cantilever_and_the_switch():
 @pytest.mark.slow
 @pytest.mark.parametrize("L,size", [(5.0, 0.375), (10.0, 0.25)])
 def test_estimate_of_the_nu0_cantilever_is_honest(L, size):
+    """Against a 3D solve at half the size in the same test, not [TB0]: at L/h = 10 and size
+    0.25 the mesh's error (1.1e-5) and the end zones' difference from the closed form (+1e-5,
+    the converged 3D value) are of one size and cancel (-9e-7 against [TB0]; measured at 4k-177k
+    dofs). The reference's own error is ~2^-3 of the tested mesh's (observed order 3-4)."""
     sc, w = cantilever(L, size=size, axial_size=size)
-    ratio, true = _ratio_deflection(run_scene(sc), w)
+    out = run_scene(sc)
+    ref, _ = cantilever(L, size=size / 2, axial_size=size / 2, error_estimate=False)
+    w_ref = run_scene(ref)["tip"]["displacement"][2]
+    assert abs(w_ref - w) / w < 1e-4  # [TB0] up to its end zones
+    u = np.asarray(out["tip"]["displacement"])
+    true = abs(u[2] - w_ref) / np.linalg.norm(u)
+    ratio = true / out["error_estimate"]["tip"]["position"]
     assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("size", [0.5, 0.35])
 def test_estimate_of_the_shaft_in_torsion_is_honest(size):
+    """Within a factor 3 where the three meshes show an order; where they do not (the note says
+    pre-asymptotic, order 1: a bound), a bound: the true error is at most 3 times it. At size
+    0.35 the two coarser meshes (7 and 11 elements around the circle) are off by -9.7e-5 and
+    -1.2e-4, the reported one by +7.7e-6: no order is observable, and the bound is 2.5e-4."""
     sc, angle = shaft(size=size)
-    ratio, true = _ratio_twist(run_scene(sc), angle)
-    assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
+    out = run_scene(sc)
+    ratio, true = _ratio_twist(out, angle)
+    if "tip.rotation" in out["error_estimate"]["note"]:  # a bound
+        assert ratio <= HONEST, (ratio, true)
+    else:
+        assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
 
 
 @pytest.mark.slow
