@@ -268,6 +268,9 @@ def square_cantilever(size=None, *, solver=None, clamp="full", **solid):
 
 #: in-plane sizes of the solver rows (axial layers twice as thick): 29k to 620k dofs
 SOLVER_SIZES = (0.25, 0.18, 0.125, 0.1, 0.085)
+#: MUMPS is not run above this many dofs (574k dofs took 13.4 GB on one rank and was killed on
+#: this 24 GB machine with the iterative rows' process beside it)
+DIRECT_UP_TO = 400_000
 
 
 def solver_rows(mpi: bool, sizes=SOLVER_SIZES):
@@ -277,7 +280,10 @@ def solver_rows(mpi: bool, sizes=SOLVER_SIZES):
     rows = []
     for size in sizes:
         row = {"size": size}
-        for solver in ("direct", "iterative"):
+        for solver in ("iterative", "direct"):
+            if solver == "direct" and row["dofs"] > DIRECT_UP_TO:
+                row.update(direct_1=None, direct_2=None, tip_direct=None)
+                continue
             scene = square_cantilever(size, solver=solver, error_estimate=False)
             t = time.perf_counter()
             out = run_scene(scene)
@@ -296,19 +302,29 @@ def print_solver_rows(rows, mpi: bool):
     hdr = "| dofs | MUMPS, 1 rank (s) | CG + GAMG, 1 rank (s) |"
     sep = "|---:|---:|---:|"
     if mpi:
-        hdr += " MUMPS, 2 ranks (s) | CG + GAMG, 2 ranks (s) | auto on 2 ranks vs MUMPS |"
-        sep += "---:|---:|---:|"
+        hdr += (" MUMPS, 2 ranks (s) | CG + GAMG, 2 ranks (s) | auto on 2 ranks vs MUMPS | "
+                "auto: speed-up 1 -> 2 ranks |")
+        sep += "---:|---:|---:|---:|"
     print(hdr + " tip difference |")
     print(sep + "---:|")
     from rodfem.solid.runs import ITERATIVE_FROM
+    def f(x):
+        return "not run" if x is None else f"{x:.1f}"
+
     for r in rows:
-        line = f"| {r['dofs']} | {r['direct_1']:.1f} | {r['iterative_1']:.1f} |"
+        line = f"| {r['dofs']} | {f(r['direct_1'])} | {r['iterative_1']:.1f} |"
         if mpi:
             auto = r["iterative_2"] if r["dofs"] >= ITERATIVE_FROM else r["direct_2"]
-            line += (f" {r['direct_2']:.1f} | {r['iterative_2']:.1f} | "
-                     f"{r['direct_2'] / auto:.2f}x |")
-        line += f" {abs(r['tip_iterative'] / r['tip_direct'] - 1):.1e} |"
+            auto_1 = r["iterative_1"] if r["dofs"] >= ITERATIVE_FROM else r["direct_1"]
+            line += (f" {f(r['direct_2'])} | {r['iterative_2']:.1f} | "
+                     + ("- |" if r["direct_2"] is None else f"{r['direct_2'] / auto:.2f}x |")
+                     + f" {auto_1 / auto:.2f}x |")
+        line += (" - |" if r["tip_direct"] is None else
+                 f" {abs(r['tip_iterative'] / r['tip_direct'] - 1):.1e} |")
         print(line)
+    if any(r["direct_1"] is None for r in rows):
+        print(f"\nMUMPS is not run above {DIRECT_UP_TO} dofs (at 574k dofs it took 13.4 GB on "
+              "one rank and was killed on this 24 GB machine).")
 
 
 def large_case():
