@@ -2,7 +2,7 @@
 
     python -m crosssections analyze SPEC [SPEC ...] [--json OUT | --json-dir DIR] [--plot DIR]
                                     [--xdmf FILE] [--analyses LIST] [--stress N=..,T=..]
-                                    [--force] [-v | -q]
+                                    [--force] [--all-ranks-each] [-v | -q]
     python -m crosssections examples
     python -m crosssections schema [--out]
     python -m crosssections --version
@@ -12,7 +12,10 @@ example (``python -m crosssections examples`` lists them with a line each). The 
 standard output (to standard error with ``--json -``, which writes the JSON to standard output).
 Several specs run in one process (the forms are compiled once, every later section loads them):
 each writes ``DIR/<name>.json`` with ``--json-dir DIR`` and its pictures into ``DIR/<name>/``
-with ``--plot DIR``.
+with ``--plot DIR``. Under ``mpirun -n N`` several specs are spread over the ranks: each rank
+analyses whole specs on its own (spec k on rank k mod N), and rank 0 prints and writes them in
+the given order (the same results as one rank, N times the throughput for a batch of small
+sections; ``--all-ranks-each`` solves every spec on all ranks instead).
 
 Exit status (:mod:`crosssections.clikit`): 0 done; 2 bad input (one line on standard error,
 ``crosssections: error: ...``, naming the key and the fix; once under MPI); 3 an internal error
@@ -229,33 +232,41 @@ def cmd_analyze(args, rank0: bool, verbose: bool, quiet: bool) -> int:
         clikit.announce_compilation("crosssections: first run on this machine: compiling the "
                                     "forms once (a few seconds each; later runs load them "
                                     "from the cache)")
-    worst = clikit.EXIT_OK
-    for k, ((spec, _), name) in enumerate(zip(sources, names)):
-        out = outs[k] if k < len(outs) else None
+    # several specs under mpirun: each rank analyses whole specs of its own (round-robin, on
+    # MPI.COMM_SELF), rank 0 reports them in order; --all-ranks-each: every spec on all ranks
+    spread = several and comm.size > 1 and not args.all_ranks_each
+    work = MPI.COMM_SELF if spread else comm
+
+    def attempt(k: int) -> dict:
+        """Spec k analysed: ``{"d": OUT, "files": [...]}`` or ``{"code", "message"}``."""
+        spec = sources[k][0]
         label = f"{spec}: " if several else ""
-        pdir = None if plot is None else (plot / name if several else plot)
+        pdir = None if plot is None else (plot / names[k] if several else plot)
         try:
             if several:
                 log.info("%s", spec)
             d = analyze_one(spec, args, plot_dir=pdir, xdmf=xdmf, resultants=resultants,
-                            comm=comm)
+                            comm=work)
         except CrossSectionError as e:
-            worst = max(worst, fail(clikit.EXIT_INPUT, label + str(e), out, name))
-            continue
-        except KeyboardInterrupt:
-            return 130
+            return {"code": clikit.EXIT_INPUT, "message": label + str(e)}
         except Exception as e:  # anything else is our bug: say so in one line
-            if verbose and rank0:
+            if verbose and (rank0 or spread):
                 traceback.print_exc()
-            worst = max(worst, fail(clikit.EXIT_INTERNAL, f"{label}{type(e).__name__}: {e} -- "
-                                    "this is a bug in crosssections; please report it with the "
-                                    "spec (run with -v for the traceback)", out, name))
-            continue
-        files = d.pop("_files")
+            return {"code": clikit.EXIT_INTERNAL, "message": (
+                f"{label}{type(e).__name__}: {e} -- this is a bug in crosssections; please "
+                "report it with the spec (run with -v for the traceback)")}
+        return {"d": d, "files": d.pop("_files")}
+
+    def report(k: int, r: dict) -> int:
+        """Spec k's outcome written and printed (on rank 0; the other ranks only count)."""
+        out = outs[k] if k < len(outs) else None
+        if "code" in r:
+            return fail(r["code"], r["message"], out, names[k])
         if not rank0:
-            continue
+            return clikit.EXIT_OK
+        d = r["d"]
         if several and not quiet:
-            say(f"== {spec}")
+            say(f"== {sources[k][0]}")
         say(format_table(d))
         if "stresses" in d:
             say("")
@@ -266,12 +277,29 @@ def cmd_analyze(args, rank0: bool, verbose: bool, quiet: bool) -> int:
         elif out is not None:
             clikit.write_json_atomic(out, d, indent=2)
             say(f"\nwrote {out}")
-        for f in files:
+        for f in r["files"]:
             say(f"wrote {f}")
         say(f"wall time {d['wall_time']:.2f} s")
         if several:
             say("")
-    return worst
+        return clikit.EXIT_OK
+
+    worst = clikit.EXIT_OK
+    try:
+        if not spread:
+            for k in range(len(sources)):
+                worst = max(worst, report(k, attempt(k)))
+            return worst
+        mine = {k: attempt(k) for k in range(comm.rank, len(sources), comm.size)}
+    except KeyboardInterrupt:
+        return 130
+    done: dict[int, dict] = {}
+    for part in comm.gather(mine, root=0) or []:
+        done.update(part)
+    if rank0:
+        for k in sorted(done):
+            worst = max(worst, report(k, done[k]))
+    return int(comm.bcast(worst, root=0))
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -297,6 +325,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="also compute stresses for these resultants at the origin")
     a.add_argument("--force", action="store_true", help="mesh even when the size estimate is "
                    "above what this machine can hold")
+    a.add_argument("--all-ranks-each", action="store_true", help="several specs under mpirun: "
+                   "analyse every spec on all ranks in turn (default: each rank analyses whole "
+                   "specs of its own, round-robin, and rank 0 reports them in order)")
     g = a.add_mutually_exclusive_group()
     g.add_argument("-v", "--verbose", action="store_true", help="log progress (meshing, each "
                    "analysis with its time); tracebacks of internal errors")

@@ -140,8 +140,9 @@ def generate_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> Section
 
 def _mesh_threads(comm: MPI.Comm) -> int:
     """Threads for gmsh's 2D mesher: the cores this process may use on a serial run (capped at
-    4), one under MPI (the other ranks' cores are theirs)."""
-    if comm.size > 1:
+    4), one under MPI (the other ranks' cores are theirs, also when this rank meshes a section of
+    its own on COMM_SELF)."""
+    if comm.size > 1 or MPI.COMM_WORLD.size > 1:
         return 1
     try:
         cores = len(os.sched_getaffinity(0))

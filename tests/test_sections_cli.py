@@ -229,6 +229,41 @@ def test_under_mpi_one_line_once_and_the_section_picture(tmp_path):
     assert not (tmp_path / "png" / "warping.png").exists()  # fields: serial runs only
 
 
+@pytest.mark.mpi
+def test_several_specs_under_mpi_are_spread_over_the_ranks(tmp_path):
+    """mpirun -n 2 with three specs: spec k on rank k mod 2, each on its own (mesh.ranks 1),
+    rank 0 reporting in the given order; the same OUT as one process; the bad spec (on rank 1)
+    gives its one line and its error OUT. --all-ranks-each solves every spec on both ranks."""
+    from conftest import run_module
+
+    a = write(tmp_path, "a.yaml", RECT)
+    bad = write(tmp_path, "bad.yaml", dict(RECT, materials={"m": {"E": -1.0, "nu": 0.3}}))
+    b = write(tmp_path, "b.yaml", dict(RECT, regions=[{"material": "m", "shape": "circle",
+                                                       "radius": 0.5}]))
+    p = run_module("crosssections", "analyze", a, bad, b, "--json-dir", str(tmp_path / "o2"),
+                   nprocs=2)
+    ours = [ln for ln in p.stderr.splitlines() if ln.startswith("crosssections:")]
+    assert p.returncode == 2 and len(ours) == 1 and "bad.yaml: materials.m.E" in ours[0], \
+        p.stderr
+    assert p.stdout.index(f"== {a}") < p.stdout.index(f"== {b}")
+    err = json.loads((tmp_path / "o2" / "bad.json").read_text())["error"]
+    assert err["kind"] == "input"
+    code, _, _ = run("analyze", a, b, "--json-dir", str(tmp_path / "o1"), "-q")
+    assert code == 0
+    for n in ("a", "b"):
+        one = json.loads((tmp_path / "o1" / f"{n}.json").read_text())
+        two = json.loads((tmp_path / "o2" / f"{n}.json").read_text())
+        assert two["mesh"]["ranks"] == 1 and two["mesh"]["cells"] == one["mesh"]["cells"]
+        for k in ("area", "EA", "GJ", "EI1", "EI2"):  # one process's solve, on either rank
+            assert two[k] == pytest.approx(one[k], rel=1e-12), k
+        assert np.allclose(two["stiffness_matrix"], one["stiffness_matrix"], rtol=1e-12,
+                           atol=1e-12 * np.abs(one["stiffness_matrix"]).max())
+    p = run_module("crosssections", "analyze", a, b, "--json-dir", str(tmp_path / "o3"),
+                   "--all-ranks-each", "-q", nprocs=2)
+    assert p.returncode == 0, p.stderr
+    assert json.loads((tmp_path / "o3" / "b.json").read_text())["mesh"]["ranks"] == 2
+
+
 def test_the_form_cache_is_cold_below_five_compiled_forms(tmp_path, monkeypatch):
     """form_cache_is_cold reads $XDG_CACHE_HOME/fenics: missing or under five compiled forms
     (.so) is cold; from the fifth it is warm (and it stops looking there)."""
