@@ -1,7 +1,8 @@
 """Benchmark: many sections in one process (issue 14, item 5), with sectionproperties' batch in
 the same run.
 
-    .venv/bin/python benchmarks/throughput.py [--quick] [--no-peers] [--only batch,blade] [--docs]
+    .venv/bin/python benchmarks/throughput.py [--quick] [--no-peers] [--only batch,blade] [--mpi]
+                                              [--docs]
 
 **A batch of 20 sections.** Rectangles of width b = 1 and depths d = 1, 1.2, ..., 4.8 (E = 1,
 nu = 0), torsion and shear analyses (J, shear centre, shear stiffness; sectionproperties'
@@ -24,13 +25,15 @@ fully coupled anisotropic analysis) at 50 stations whose chord tapers linearly f
 cells each), the 6x6 stiffness and the mass matrix per station, one process (goal: under a
 minute on this 2-core machine). There is no peer in the run (sectionproperties has no
 anisotropic 6x6; VABS and BECAS are not installable here). The error estimate of one station
-(the root) is reported from its own run.
+(the root) is reported from its own run. With ``--mpi`` the same stations also run as one
+command under ``mpirun -n 2`` (``crosssections analyze`` spreads several specs over the ranks).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -44,11 +47,17 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 DEPTHS = [1.0 + 0.2 * k for k in range(20)]
 
 
-def analyze(files: list[str], analyses: str, out: Path) -> float:
-    """One process of the calculator over ``files`` (``--json-dir out``): its wall time."""
+def analyze(files: list[str], analyses: str, out: Path, ranks: int = 1) -> float:
+    """One process of the calculator over ``files`` (``--json-dir out``; ``ranks`` > 1: under
+    ``mpirun -n ranks``, the specs spread over the ranks): its wall time."""
+    cmd = [sys.executable, "-m", "crosssections", "analyze", *files, "--analyses", analyses,
+           "--json-dir", str(out), "-q"]
+    env = None
+    if ranks > 1:
+        cmd = ["mpirun", "-n", str(ranks), "--mca", "btl", "self,sm", *cmd]
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "crosssections", "analyze", *files, "--analyses",
-                    analyses, "--json-dir", str(out), "-q"], check=True, cwd=ROOT)
+    subprocess.run(cmd, check=True, cwd=ROOT, env=env)
     return time.perf_counter() - t0
 
 
@@ -155,6 +164,13 @@ def plot(rows, docs: bool) -> None:
                       columns=1)
 
 
+def _rel_diff(a, b) -> float:
+    import numpy as np
+
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return float(np.abs(a - b).max() / np.abs(a).max())
+
+
 def blade(args) -> None:
     from crosssections.cli import example_path
     from crosssections.schema import load_yaml
@@ -179,6 +195,13 @@ def blade(args) -> None:
         out = Path(d) / "out"
         dt = analyze(files, "stiffness,mass", out)
         res = [json.loads((out / f"station{i:02d}.json").read_text()) for i in range(n)]
+        dt2, same = None, None
+        if args.mpi:  # the same stations spread over 2 ranks (crosssections analyze under mpirun)
+            out2 = Path(d) / "out2"
+            dt2 = analyze(files, "stiffness,mass", out2, ranks=2)
+            same = max(_rel_diff(r["stiffness_matrix"], json.loads(
+                (out2 / f"station{i:02d}.json").read_text())["stiffness_matrix"])
+                for i, r in enumerate(res))
         cells = [r["mesh"]["cells"] for r in res]
         tm = sum(r["timings"].get("mesh", 0.0) for r in res)
         ta = sum(v for r in res for k, v in r["timings"].items()
@@ -202,6 +225,10 @@ def blade(args) -> None:
           "-----------------|")
     print(f"| {n} | {min(cells)}-{max(cells)} | {dt:.1f} | {tm:.1f} | {ta:.1f} | "
           f"{dt / n:.2f} |")
+    if dt2 is not None:
+        print(f"\nThe same {n} stations under `mpirun -n 2` (spread over the ranks, one "
+              f"command): {dt2:.1f} s, {dt / dt2:.2f}x the one-rank process; the 6x6 matrices "
+              f"the same to {same:.1e} (largest entry difference / largest entry).")
     nan = float("nan")
     print(f"\nThe root station with its error estimate (h/2, its own process, {t_root:.1f} s): "
           f"6x6 stiffness {est.get('stiffness_matrix', nan):.2e}, mass matrix "
@@ -220,6 +247,8 @@ def main():
                     help="the blade's mesh size at a chord of 1.5 m (scaled with the chord)")
     ap.add_argument("--docs", action="store_true",
                     help="also write this output as the docs page docs/benchmarks/throughput.md")
+    ap.add_argument("--mpi", action="store_true",
+                    help="also run the blade's stations spread over 2 ranks (mpirun -n 2)")
     args = ap.parse_args()
     parts = set(args.only.split(","))
     if "batch" in parts:

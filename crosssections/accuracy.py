@@ -75,11 +75,11 @@ this level, reused (each level then costs one new solve). A level whose estimate
 least :data:`MIN_DECREASE` times below the previous one's stops the loop (not converging). h, not
 p: a higher degree on the same mesh keeps the geometry's error (above). The loop stops, not
 reached, after :data:`MAX_LEVELS` levels or when the next mesh would not fit in memory
-(:func:`crosssections.checks.check_mesh_size`). The stresses' estimate (``--stress``) is
-reported for the final mesh but is not part of the loop's criterion (the loop runs before the
-resultants are known). Measured: the 2 x 1 rectangle from size 0.2, P2, tol 1e-6: 128 cells
-(estimate 2.7e-4), then 3814 cells at size 0.0354 (estimate 4.5e-7; true error of J from the
-Saint-Venant series 4.5e-7), 6 s.
+(:func:`crosssections.checks.check_mesh_size`). With resultants (``--stress``;
+``Section.results(..., resultants=)``) the stresses' estimate is part of every level's
+criterion, with its own rate p when it is the largest. Measured: the 2 x 1 rectangle from size
+0.2, P2, tol 1e-6: 128 cells (estimate 2.7e-4), then 3814 cells at size 0.0354 (estimate
+4.5e-7; true error of J from the Saint-Venant series 4.5e-7), 6 s.
 
 **MPI**: every estimated quantity is an MPI-reduced result, and the accuracy loop's sizes lie
 on the ladder above, so 1 and 2 ranks mesh the same levels; the estimates, relative differences
@@ -222,11 +222,13 @@ def stress_estimate(coarse: Mapping[str, Any], fine: Mapping[str, Any], *, degre
     return float(factor(rho, rate(degree, stresses=True)) * np.max(np.abs(a - b) / sa))
 
 
-def refine(section: Section, analyses: Iterable[str] | None, tol: float) -> dict[str, Any]:
+def refine(section: Section, analyses: Iterable[str] | None, tol: float,
+           resultants: Mapping[str, float] | None = None) -> dict[str, Any]:
     """The accuracy loop (module docstring) for ``section``, which ends up holding the level
     reported (its mesh, discretisation, solutions and the h/2 section of its estimate); returns
     the ``accuracy`` object (tol, reached, levels, strategy, time, message) and leaves the
-    estimate of the reported level in ``section``."""
+    estimate of the reported level in ``section``. ``resultants`` (``--stress``): the
+    stresses' estimate under them is part of each level's criterion too."""
     from crosssections.checks import check_mesh_size
 
     t0 = time.perf_counter()
@@ -239,6 +241,11 @@ def refine(section: Section, analyses: Iterable[str] | None, tol: float) -> dict
         est = cur.estimate(analyses)
         info = cur.mesh_info()
         e = est["max"]
+        r = float(est.get("rate") or rate(cur.discretisation.degree))
+        if resultants and e is not None:
+            se = cur.stress_estimate(resultants)
+            if se is not None and se > e:  # the stresses govern: their rate is p
+                e, r = se, rate(cur.discretisation.degree, stresses=True)
         if e is None:  # the h/2 mesh does not fit
             message = f"not reached: {est['note']}"
             levels.append({"cells": info.cells, "dofs": info.dofs, "degree": info.degree,
@@ -264,7 +271,7 @@ def refine(section: Section, analyses: Iterable[str] | None, tol: float) -> dict
                        "error_estimate for which)")
             break
         h = cur.mesh_size
-        predicted = h * (0.5 * tol / e) ** (1.0 / est["rate"]) if e > 0 else 0.5 * h
+        predicted = h * (0.5 * tol / e) ** (1.0 / r) if e > 0 else 0.5 * h
         # on the ladder h 2^(-k/4), k = 4 ... 12: round-off in the estimate (which differs with
         # the number of ranks) does not change the mesh
         k = 4 if predicted <= 0 else math.ceil(4 * math.log2(h / predicted) - 1e-6)

@@ -381,12 +381,14 @@ class Section:
         return value
 
     def results(self, analyses: Iterable[str] | None = None, *,
-                estimate: bool | None = None) -> SectionResults:
+                estimate: bool | None = None,
+                resultants: Mapping[str, float] | None = None) -> SectionResults:
         """Run the analyses asked for (None: all) and what they need; skip the rest. The
         results hold every analysis this section has run so far.
 
         With ``mesh.accuracy`` the mesh is first refined until the error estimate is below it
-        (:func:`crosssections.accuracy.refine`; the section then holds the finer mesh); the
+        (:func:`crosssections.accuracy.refine`; the section then holds the finer mesh; with
+        ``resultants``, the estimate of the stresses under them is part of the criterion); the
         results carry ``error_estimate`` (h/2, :mod:`crosssections.accuracy`) unless
         ``estimate`` is False or the spec's ``mesh.error_estimate`` is false (default: the
         spec's; never for a mesh read from a file).
@@ -400,7 +402,7 @@ class Section:
         if estimate and self.spec.mesh.accuracy is not None and self._accuracy is None:
             from crosssections.accuracy import refine
 
-            self._accuracy = refine(self, analyses, self.spec.mesh.accuracy)
+            self._accuracy = refine(self, analyses, self.spec.mesh.accuracy, resultants)
         if not estimate or self.spec.mesh.file is not None:
             if estimate and self.comm.rank == 0:
                 log.info("no error estimate: a mesh read from a file has no finer mesh")

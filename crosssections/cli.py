@@ -144,7 +144,7 @@ def analyze_one(spec: str, args, *, plot_dir: Path | None, xdmf: Path | None,
     t0 = time.perf_counter()
     analyses = [a.strip() for a in args.analyses.split(",")] if args.analyses else None
     with Section(spec, comm, force=args.force) as sec:
-        res = sec.results(analyses)
+        res = sec.results(analyses, resultants=resultants)
         d = res.to_dict()
         if resultants:
             from crosssections.results import _jsonable
@@ -158,11 +158,6 @@ def analyze_one(spec: str, args, *, plot_dir: Path | None, xdmf: Path | None,
                     est["stresses"] = e
                     est["max"] = max(est["max"], e)
                     est["time"] += time.perf_counter() - t1
-                    acc = d.get("accuracy")
-                    if acc is not None and e > acc["tol"]:
-                        est["note"] = (f"the stresses' estimate {e:.3g} is above mesh.accuracy "
-                                       f"= {acc['tol']:.3g}: the refinement converges the "
-                                       "section's properties, not the stresses")
         files: list[Path] = []
         if plot_dir is not None:
             from crosssections.plots import plot_section, plot_stresses

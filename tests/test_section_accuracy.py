@@ -199,6 +199,36 @@ def test_cli_json_and_table_carry_the_estimates(tmp_path, capsys):
     assert "error estimate (relative, h/2" in text and f"J {e['J']:.1e}" in text
 
 
+def test_accuracy_with_resultants_converges_the_stresses_too(tmp_path):
+    """mesh.accuracy with --stress: the stresses' estimate is part of the criterion. The P2
+    ellipse at size 0.2, tol 1e-4: its properties' estimate (7.9e-5) stops the loop at once,
+    while the largest torsion stress's is 8.7e-4; with the resultants the loop refines until
+    that is below tol too, and the true error of tau_max ([TG] sec. 104) is below tol."""
+    import json
+
+    from crosssections.cli import main
+
+    spec = section_spec(ELLIPSE, materials=MAT, size=0.2, order=2)
+    spec["mesh"]["accuracy"] = 1e-4
+    T = {"T": 1.0}
+    with Section(spec) as s:
+        r = s.results(["torsion"])
+        assert len(r.accuracy["levels"]) == 1 and s.stress_estimate(T) > 1e-4
+    with Section(spec) as s:
+        r = s.results(["torsion"], resultants=T)
+        acc = r.accuracy
+        assert acc["reached"] and len(acc["levels"]) >= 2
+        assert s.stress_estimate(T) <= 1e-4 and r.error_estimate["max"] <= 1e-4
+        assert abs(s.stresses(T).tau_max - TAU_ELLIPSE) / TAU_ELLIPSE <= 1e-4
+    f, out = tmp_path / "e.json", tmp_path / "out.json"
+    f.write_text(json.dumps(spec))
+    assert main(["analyze", str(f), "--json", str(out), "--analyses", "torsion",
+                 "--stress", "T=1", "-q"]) == 0
+    d = json.loads(out.read_text())
+    assert d["accuracy"]["reached"] and d["error_estimate"]["stresses"] <= 1e-4
+    assert abs(d["stresses"]["tau_max"] - TAU_ELLIPSE) / TAU_ELLIPSE <= 1e-4  # [TG] sec. 104
+
+
 def test_anisotropic_analysis_estimate_of_GJ():
     """An isotropic material given as orthotropic takes the anisotropic analysis (the 6x6 of
     Giavotto's method): its torsion entry is G J of the rectangle ([TG] sec. 109), and its

@@ -93,7 +93,7 @@ def test_bad_input_exits_2_with_one_line_and_replaces_a_stale_out(tmp_path):
 def test_internal_error_exits_3_asking_for_a_report(tmp_path, monkeypatch):
     from crosssections import api
 
-    def broken(self, analyses=None):
+    def broken(self, analyses=None, **kw):
         raise ZeroDivisionError("a bug")
 
     monkeypatch.setattr(api.Section, "results", broken)
