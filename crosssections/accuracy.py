@@ -27,9 +27,17 @@ section whose regions are all polygons, the cells are straight-sided and their i
 polynomials are exact: ``area``, ``EA``, ``EI``, ``mass_per_length`` and ``mass_matrix`` are
 exact on any mesh and reported as 0 exactly (but EA and EI of an anisotropic section, the
 classical 4x4's entries, come from the warping solution and are estimated); with curved
-boundaries (circles, ellipses, arcs of P2/P3 geometry) they are estimated like the rest. A
-mesh read from ``mesh.file`` has no finer mesh of the same geometry: no estimate (the log says
-so); an h/2 mesh that would not fit in memory gives ``max: null`` and the reason in ``note``.
+boundaries (circles, ellipses, arcs of P2/P3 geometry) they are estimated like the rest. An
+h/2 mesh that would not fit in memory gives ``max: null`` and the reason in ``note``.
+
+**A mesh read from** ``mesh.file``: **p+1.** There is no finer mesh of its geometry, but the
+geometry is the mesh itself (its cells are the section: no boundary to approximate), which is
+what makes p+1 fail on generated curved sections (below) and work here: the same mesh at degree
+p + 1 (up to P4), the difference taken as the estimate of degree p's error without a factor
+(``method: "p+1"``, ``factor`` 1; the geometric keys are 0: the cells integrate exactly).
+Measured on the 1 x 0.5 two-material rectangle of tests/test_sections_io.py read from a .msh
+file (true errors against the generated section at a quarter of the size, P3): see
+tests/test_section_accuracy.py.
 
 **How: h/2.** The same section meshed at half the size (``mesh.size / 2``, same degree, same
 corner grading); the error of the reported q_h is Richardson's extrapolation with the rate r of
@@ -103,7 +111,7 @@ from crosssections.checks import MeshSizeError
 Section = Any
 
 __all__ = ["estimate", "stress_estimate", "refine", "factor", "size_ratio", "rate",
-           "MAX_LEVELS", "METHOD"]
+           "MAX_LEVELS", "METHOD", "P_METHOD"]
 
 log = logging.getLogger(__name__)
 
@@ -117,6 +125,8 @@ WARPING_FLOOR = 1e-4
 MIN_DECREASE = 2.0
 #: the estimate's method (``error_estimate.method``)
 METHOD = "h/2"
+#: the estimate of a section read from ``mesh.file``: degree p + 1 on the same mesh
+P_METHOD = "p+1"
 
 #: keys estimated from the JSON: kind (scalar, point, matrix, K6, K4)
 _KEYS = (("GJ", "scalar"), ("J", "scalar"), ("shear_center", "point"),
@@ -160,10 +170,11 @@ def _relative(kind: str, a: Any, b: Any, length: float, floor: float = 0.0) -> f
 
 def estimate(coarse: Mapping[str, Any], fine: Mapping[str, Any], *, degree: int,
              length: float, exact_geometry: bool, anisotropic: bool = False,
-             seconds: float = 0.0) -> dict[str, Any]:
+             seconds: float = 0.0, method: str = METHOD) -> dict[str, Any]:
     """The ``error_estimate`` object of a result (``coarse``, the calculator's JSON) from the
-    same section meshed at half the size (``fine``): one relative number per key both have
-    (module docstring), ``max``, ``method``, the factor, the other mesh, the time.
+    same section meshed at half the size (``fine``; ``method`` "p+1": at degree p + 1 on the
+    same mesh, the difference taken as it is, :data:`P_METHOD`): one relative number per key
+    both have (module docstring), ``max``, ``method``, the factor, the other mesh, the time.
 
     ``exact_geometry``: straight-sided cells (every region a polygon): the geometric keys are
     0 exactly, but for an ``anisotropic`` section EA and EI, which come from the warping
@@ -171,8 +182,9 @@ def estimate(coarse: Mapping[str, Any], fine: Mapping[str, Any], *, degree: int,
     exact = {k for k, _ in _GEOMETRIC} if exact_geometry else set()
     if anisotropic:
         exact -= {"EA", "EI"}
-    rho = size_ratio(coarse["mesh"]["cells"], fine["mesh"]["cells"])
-    f = factor(rho, rate(degree))
+    hierarchical = method == P_METHOD
+    rho = None if hierarchical else size_ratio(coarse["mesh"]["cells"], fine["mesh"]["cells"])
+    f = 1.0 if rho is None else factor(rho, rate(degree))
     out: dict[str, Any] = {}
     for k, kind in _KEYS + _GEOMETRIC:
         if coarse.get(k) is None or fine.get(k) is None:
@@ -188,8 +200,8 @@ def estimate(coarse: Mapping[str, Any], fine: Mapping[str, Any], *, degree: int,
         else:
             out[k] = f * _relative(kind, coarse[k], fine[k], length)
     m = fine["mesh"]
-    return {"max": max(out.values(), default=0.0), "method": METHOD, **out,
-            "factor": f, "rate": rate(degree), "size_ratio": rho,
+    return {"max": max(out.values(), default=0.0), "method": method, **out,
+            "factor": f, "rate": None if hierarchical else rate(degree), "size_ratio": rho,
             "mesh": {k: m[k] for k in ("cells", "dofs", "degree", "size")},
             "time": float(seconds), "note": ""}
 
@@ -212,14 +224,16 @@ def _stress_vectors(s: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
 
 
 def stress_estimate(coarse: Mapping[str, Any], fine: Mapping[str, Any], *, degree: int,
-                    rho: float) -> float:
-    """The relative error estimate of the stresses' extremes (module docstring)."""
+                    rho: float | None) -> float:
+    """The relative error estimate of the stresses' extremes (module docstring; ``rho`` None:
+    ``fine`` is the p+1 solution on the same mesh, no factor)."""
     a, sa = _stress_vectors(coarse)
     b, _ = _stress_vectors(fine)
     if a.shape != b.shape or not np.all(np.isfinite(a)) or not np.all(np.isfinite(b)):
         return math.inf
     sa = np.where(sa > 0, sa, 1.0)
-    return float(factor(rho, rate(degree, stresses=True)) * np.max(np.abs(a - b) / sa))
+    f = 1.0 if rho is None else factor(rho, rate(degree, stresses=True))
+    return float(f * np.max(np.abs(a - b) / sa))
 
 
 def refine(section: Section, analyses: Iterable[str] | None, tol: float,

@@ -88,6 +88,9 @@ from crosssections.spec import SectionSpec, parse_spec
 
 log = logging.getLogger(__name__)
 
+#: the p+1 estimate of a mesh read from a file goes up to this degree
+MAX_P_DEGREE = 4
+
 
 @dataclass(frozen=True)
 class Step:
@@ -242,8 +245,11 @@ class Section:
 
     @property
     def estimable(self) -> bool:
-        """The spec asks for the error estimate and its mesh can be refined (generated)."""
-        return self.spec.mesh.error_estimate and self.spec.mesh.file is None
+        """The spec asks for the error estimate, and there is a finer solution to compare with:
+        a generated mesh (h/2), or a mesh read from a file below degree 4 (p+1)."""
+        if not self.spec.mesh.error_estimate:
+            return False
+        return self.spec.mesh.file is None or self.discretisation.degree < MAX_P_DEGREE
 
     def with_size(self, size: float) -> Section:
         """The same section meshed at another size (a new mesh and discretisation; no estimate
@@ -258,11 +264,19 @@ class Section:
     def finer(self) -> Section:
         """The h/2 section of the error estimate (built on first use and kept; destroyed with
         this one)."""
+        if self._finer is None and self.spec.mesh.file is not None:
+            # a mesh read from a file is its own geometry: degree p + 1 on it (p+1)
+            p = self.discretisation.degree
+            if p >= MAX_P_DEGREE:
+                raise SpecError(f"mesh.file: a degree-{p} analysis of a mesh read from a file "
+                                "has no error estimate (p+1 goes up to degree "
+                                f"{MAX_P_DEGREE}); give mesh.degree {MAX_P_DEGREE - 1} or "
+                                "less, or mesh.error_estimate: false")
+            spec = replace(self.spec, mesh=replace(self.spec.mesh, degree=p + 1))
+            self._finer = Section(spec, self.comm, force=self.force)
         if self._finer is None:
             size = self.mesh_size
-            if size is None:  # a mesh read from a file has no size to halve
-                raise SpecError("mesh.file: a mesh read from a file has no error estimate "
-                                "(give the regions and mesh.size instead)")
+            assert size is not None
             # gmsh may mesh finer than asked (a small section, a short edge, a tight curve):
             # then half the asked size is barely finer and Richardson's factor, which needs a
             # real refinement, would be wrong (a 1x2 rectangle at size 0.4 has 112 cells, at
@@ -306,12 +320,15 @@ class Section:
             return self._estimate
         fine = finer.results(analyses, estimate=False).to_dict()
         seconds = time.perf_counter() - t0
-        exact = self.spec.mesh.file is None and all(
-            isinstance(r.shape, Polygon) for r in self.spec.regions)
+        from crosssections.accuracy import METHOD, P_METHOD
+
+        read = self.spec.mesh.file is not None  # its cells are the geometry: exact integrals
+        exact = read or all(isinstance(r.shape, Polygon) for r in self.spec.regions)
+        length = _mesh_extent(self.smesh) if read else self.spec.characteristic_length()
         est = estimate(own, fine, degree=self.discretisation.degree,
-                       length=self.spec.characteristic_length(), exact_geometry=exact,
+                       length=length, exact_geometry=exact,
                        anisotropic=self.anisotropic,
-                       seconds=seconds)
+                       seconds=seconds, method=P_METHOD if read else METHOD)
         self.timings["error_estimate"] = seconds
         self._estimate = {**est, "_analyses": key}
         return self._estimate
@@ -328,7 +345,8 @@ class Section:
             fine = self.finer()
         except MeshSizeError:
             return None
-        rho = size_ratio(self.smesh.num_cells_global(), fine.smesh.num_cells_global())
+        rho = None if self.spec.mesh.file is not None else size_ratio(
+            self.smesh.num_cells_global(), fine.smesh.num_cells_global())
         return stress_estimate(_jsonable(self.stresses(resultants)),
                                _jsonable(fine.stresses(resultants)),
                                degree=self.discretisation.degree, rho=rho)
@@ -391,7 +409,7 @@ class Section:
         ``resultants``, the estimate of the stresses under them is part of the criterion); the
         results carry ``error_estimate`` (h/2, :mod:`crosssections.accuracy`) unless
         ``estimate`` is False or the spec's ``mesh.error_estimate`` is false (default: the
-        spec's; never for a mesh read from a file).
+        spec's; a mesh read from a file is estimated at degree p + 1 on the same mesh).
 
         For a spec that needs the anisotropic analysis every request is answered by it: the
         6x6, 4x4 and mass matrices and the contract scalars (see
@@ -403,9 +421,12 @@ class Section:
             from crosssections.accuracy import refine
 
             self._accuracy = refine(self, analyses, self.spec.mesh.accuracy, resultants)
-        if not estimate or self.spec.mesh.file is not None:
-            if estimate and self.comm.rank == 0:
-                log.info("no error estimate: a mesh read from a file has no finer mesh")
+        if not estimate:
+            return self._results(analyses)
+        if not self.estimable:  # a degree-4 analysis of a mesh read from a file
+            if self.comm.rank == 0:
+                log.info("no error estimate: a degree-%d analysis of a mesh read from a file "
+                         "has no p+1", self.discretisation.degree)
             return self._results(analyses)
         est = {k: v for k, v in self.estimate(analyses).items() if k != "_analyses"}
         return replace(self._results(analyses), error_estimate=est, accuracy=self._accuracy)

@@ -191,8 +191,10 @@ def estimate_lines(d: dict) -> list[str]:
         return [f"error estimate: {e.get('note', 'none')}"]
     m = e.get("mesh", {})
     parts = [f"{label} {e[k]:.1e}" for k, label in _ESTIMATED if e.get(k) is not None]
-    lines = [f"error estimate (relative, {e['method']}: {m.get('cells')} cells at size "
-             f"{m.get('size', 0) or 0:.4g}, {e.get('time', 0.0):.2f} s): max {e['max']:.1e}"]
+    where = (f"degree {m.get('degree')} on the same mesh" if e["method"] == "p+1" else
+             f"{m.get('cells')} cells at size {m.get('size', 0) or 0:.4g}")
+    lines = [f"error estimate (relative, {e['method']}: {where}, {e.get('time', 0.0):.2f} s): "
+             f"max {e['max']:.1e}"]
     line = " "
     for p in parts:
         if len(line) + len(p) + 2 > 98:

@@ -229,6 +229,35 @@ def test_accuracy_with_resultants_converges_the_stresses_too(tmp_path):
     assert abs(d["stresses"]["tau_max"] - TAU_ELLIPSE) / TAU_ELLIPSE <= 1e-4  # [TG] sec. 104
 
 
+@pytest.mark.parametrize("order,degree", [(1, 1), (2, 2)])
+def test_a_mesh_read_from_a_file_is_estimated_by_p_plus_1(tmp_path, order, degree):
+    """A mesh from mesh.file is its own geometry: p+1 on it (crosssections.accuracy), honest
+    against the same two-material rectangle generated at a quarter of its size at P3 (whose
+    own error is below 1e-8 for these keys: the P3 rows of the measurement in the module
+    docstring); the geometric keys are exact (0)."""
+    from test_sections_io import _materials, _write_msh
+
+    f = tmp_path / "sec.msh"
+    _write_msh(f, order)  # size 0.05
+    mats = _materials()
+    r = analyze_spec({"materials": mats, "mesh": {"file": str(f), "tags": {7: "left", 9: "right"},
+                                                  "degree": degree}})
+    ref = analyze_spec({"materials": mats, "regions": [
+        {"material": "left", "shape": "rectangle", "width": 0.5, "height": 0.5,
+         "center": [-0.25, 0]},
+        {"material": "right", "shape": "rectangle", "width": 0.5, "height": 0.5,
+         "center": [0.25, 0]}], "mesh": {"size": 0.0125, "order": 3, "error_estimate": False}})
+    e = r.error_estimate
+    assert e["method"] == "p+1" and e["factor"] == 1.0 and e["mesh"]["degree"] == degree + 1
+    assert e["area"] == 0.0 and e["EA"] == 0.0
+    d, dr = r.to_dict(), ref.to_dict()
+    for k in ("GJ", "shear_stiffness", "stiffness_matrix"):
+        a, b = np.asarray(d[k], dtype=float), np.asarray(dr[k], dtype=float)
+        true = np.linalg.norm(a - b) / np.linalg.norm(b)
+        assert 1 / FACTOR < _ratio(true, e[k]) < FACTOR, (k, true, e[k])
+    assert "p+1: degree" in str(r)
+
+
 def test_anisotropic_analysis_estimate_of_GJ():
     """An isotropic material given as orthotropic takes the anisotropic analysis (the 6x6 of
     Giavotto's method): its torsion entry is G J of the rectangle ([TG] sec. 109), and its

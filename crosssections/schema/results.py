@@ -282,12 +282,15 @@ class EstimateMesh(Schema):
 class ErrorEstimate(Schema):
     """Estimated discretisation errors of the results, relative, under the results' own keys
     (crosssections.accuracy): the same section meshed at half the size, Richardson's factor
-    applied. Absent with `mesh.error_estimate: false` and for a mesh read from a file."""
+    applied; for a mesh read from a file, the same mesh at degree p + 1. Absent with
+    `mesh.error_estimate: false`."""
 
     max: float | None = key(ge=0, doc="the largest of the estimates below (what "
                             "`mesh.accuracy` compares with its tolerance); null: not estimated "
                             "(`note` says why; no other estimate then)")
-    method: str = key(doc="`h/2`: the same degree on a mesh of half the size")
+    method: str = key(doc="`h/2`: the same degree on a mesh of half the size; `p+1`: degree "
+                      "p + 1 on the same mesh (a mesh read from `mesh.file`, which is its own "
+                      "geometry), the difference as it is (factor 1)")
     GJ: float | None = key(None, ge=0, doc=_REL.format("GJ"))
     J: float | None = key(None, ge=0, doc=_REL.format("J"))
     shear_center: float | None = key(None, ge=0, doc="|error of `shear_center`| / L, L the "
@@ -317,10 +320,10 @@ class ErrorEstimate(Schema):
                                  "(stresses, strains); rate p")
     factor: float | None = key(None, doc="Richardson's factor rho^r / (rho^r - 1) applied to the "
                         "differences (stresses: with rate p)")
-    rate: float | None = key(None, doc="the rate r assumed: min(2 degree, 4)")
+    rate: float | None = key(None, doc="the rate r assumed: min(2 degree, 4) (null for p+1)")
     size_ratio: float | None = key(None, doc="rho = sqrt(cells of the h/2 mesh / cells), in "
-                                   "[1.2, 4]")
-    mesh: EstimateMesh | None = key(None, doc="the h/2 mesh")
+                                   "[1.2, 4] (null for p+1)")
+    mesh: EstimateMesh | None = key(None, doc="the h/2 mesh (p+1: the same mesh, its degree)")
     time: float = key(0.0, ge=0, doc="seconds of the estimate's extra mesh and solve",
                       unit="s")
     note: str = key("", doc="what was not estimated and why")
@@ -402,9 +405,9 @@ class CalculatorOutput(Schema):
     classical_stiffness_matrix: Matrix | None = key(None, shape=(4, 4), doc=_K4)
     mass_matrix: Matrix | None = key(None, shape=(6, 6), doc=_M6)
     error_estimate: ErrorEstimate | None = key(None, doc="relative discretisation error "
-                                               "estimates under the results' keys (h/2)",
-                                               default_doc="absent: mesh.error_estimate false "
-                                               "or a mesh read from a file")
+                                               "estimates under the results' keys (h/2; p+1 "
+                                               "for a mesh read from a file)",
+                                               default_doc="absent: mesh.error_estimate false")
     accuracy: Accuracy | None = key(None, doc="with mesh.accuracy: the refinement that "
                                     "reached it", default_doc="absent: no mesh.accuracy")
     details: Details = key(default_factory=Details, doc="every field of every analysis")
