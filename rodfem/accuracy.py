@@ -20,6 +20,13 @@ key                         relative to
 Rotations are compared as rotation vectors relative to the reported run's rotation
 (log(R R_reported^T)), so two turns of a roll-up compare as well as a few degrees.
 
+**Structures** (``rods:``): the same h/2 on every rod at once (each rod on twice its elements;
+the factor of the lowest degree), the top-level ``reactions``, frequencies and critical load
+factors as for one rod, and each rod's ``tip`` under ``error_estimate.rods.NAME`` (position and
+rotation, scaled by the structure's length and largest displacement, so that a rod cut in two
+and joined rigidly has the estimates of the uncut rod: tests/test_accuracy.py). There is no
+``accuracy`` loop for structures yet (``rods[*].accuracy`` is refused by name).
+
 **Rods: h/2.** The same scene on twice the elements and the same degree; the error of the
 reported result q_h is estimated by Richardson's extrapolation with the rate of the rod's
 elements, r = 2p (nodal values, eigenvalues and reactions of degree-p elements with p Gauss
@@ -100,7 +107,8 @@ def _norm(x) -> float:
 
 
 def quantities(out: dict, *, length: float, u_max: float,
-               rotation_reference: np.ndarray | None = None) -> dict[str, Quantity]:
+               rotation_reference: np.ndarray | None = None,
+               rod_references: dict | None = None) -> dict[str, Quantity]:
     """The estimated keys of an OUT dict (``tip.position``, ``tip.rotation``, ``reactions``,
     ``frequencies_hz``, ``critical_load_factors``, ``limit_load_factor``), those it has.
 
@@ -111,6 +119,8 @@ def quantities(out: dict, *, length: float, u_max: float,
             than :data:`STILL_TIP` of it).
         rotation_reference: the tip rotation the rotation vectors are taken relative to (default:
             this run's).
+        rod_references: a structure's: {rod name: its tip rotation} to take each rod's tip
+            rotation relative to (default: this run's).
     """
     q: dict[str, Quantity] = {}
     tip = out.get("tip")
@@ -122,6 +132,15 @@ def quantities(out: dict, *, length: float, u_max: float,
         R0 = P if rotation_reference is None else np.asarray(rotation_reference, dtype=float)
         angle = _norm(log_so3(P))
         q["tip.rotation"] = Quantity(log_so3(P @ R0.T), max(angle, u / length))
+    for name, rod in (out.get("rods") or {}).items():  # a structure: each rod's own end
+        t = rod.get("tip")
+        if t is None:
+            continue
+        # the structure's length and largest displacement scale every rod's tip alike
+        qr = quantities({"tip": t}, length=length, u_max=u_max,
+                        rotation_reference=(rod_references or {}).get(name))
+        for k, v in qr.items():
+            q[f"rods.{name}.{k}"] = v
     reactions = out.get("reactions") or []
     if reactions:
         F = np.array([r["force"] for r in reactions], dtype=float)
@@ -162,6 +181,11 @@ def _estimate_value(rel: dict[str, float], each: dict[str, tuple], *, method: st
     tip = None
     if "tip.position" in rel:
         tip = O.TipEstimate(rel["tip.position"], rel["tip.rotation"])
+    rods: dict[str, dict[str, float]] = {}
+    for k, v in rel.items():
+        if k.startswith("rods."):
+            name, what = k[len("rods."):].rsplit(".tip.", 1)
+            rods.setdefault(name, {})[what] = v
     eachv = None
     if each:
         eachv = O.EstimateEach(each.get("frequencies_hz"), each.get("critical_load_factors"))
@@ -169,7 +193,8 @@ def _estimate_value(rel: dict[str, float], each: dict[str, tuple], *, method: st
         max=max(rel.values()) if rel else 0.0, method=method, tip=tip,
         reactions=rel.get("reactions"), frequencies_hz=rel.get("frequencies_hz"),
         critical_load_factors=rel.get("critical_load_factors"),
-        limit_load_factor=rel.get("limit_load_factor"), each=eachv, order=order,
+        limit_load_factor=rel.get("limit_load_factor"), rods=rods or None, each=eachv,
+        order=order,
         factor=factor, meshes=tuple(meshes), time=float(seconds), note=note)
 
 
@@ -270,9 +295,9 @@ class RodRun:
     degree: int
     seconds: float
 
-    def quantities(self, rotation_reference=None) -> dict[str, Quantity]:
+    def quantities(self, rotation_reference=None, rod_references=None) -> dict[str, Quantity]:
         return quantities(self.out, length=self.length, u_max=self.u_max,
-                          rotation_reference=rotation_reference)
+                          rotation_reference=rotation_reference, rod_references=rod_references)
 
     def mesh(self) -> O.EstimateMesh:
         return O.EstimateMesh(dofs=self.dofs, time=self.seconds, elements=self.elements,
@@ -282,6 +307,12 @@ class RodRun:
 def _tip_rotation(out: dict):
     tip = out.get("tip")
     return None if tip is None else np.asarray(tip["rotation"], dtype=float)
+
+
+def _rod_rotations(out: dict) -> dict:
+    """A structure's tip rotation of each rod (none for one rod)."""
+    return {name: np.asarray(r["tip"]["rotation"], dtype=float)
+            for name, r in (out.get("rods") or {}).items() if r.get("tip") is not None}
 
 
 def _comparable(a: dict, b: dict) -> str:
@@ -297,6 +328,7 @@ def _comparable(a: dict, b: dict) -> str:
 
 
 def _drop_state(q: dict[str, Quantity]) -> dict[str, Quantity]:
+    """The keys that do not depend on the load state (frequencies, critical factors)."""
     return {k: v for k, v in q.items() if k in ("frequencies_hz", "critical_load_factors",
                                                  "limit_load_factor")}
 
@@ -304,8 +336,8 @@ def _drop_state(q: dict[str, Quantity]) -> dict[str, Quantity]:
 def compare_rod_runs(a: RodRun, b: RodRun, *, seconds: float | None = None) -> O.ErrorEstimate:
     """The h/2 estimate of run a from run b (twice the elements, same degree)."""
     why = _comparable(a.out, b.out)
-    R0 = _tip_rotation(a.out)
-    qa, qb = a.quantities(R0), b.quantities(R0)
+    R0, Rr = _tip_rotation(a.out), _rod_rotations(a.out)
+    qa, qb = a.quantities(R0, Rr), b.quantities(R0, Rr)
     if why.startswith("no estimate"):
         qa = qb = {}
     elif why:
@@ -323,10 +355,17 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     once.
     """
     rod = scene.rod
-    if rod is None:  # a structure of rods (rods:): one solve, no estimate yet
-        return solve(scene, files=True).out
     kind = scene.analysis.kind
     estimable = kind in ESTIMABLE and getattr(scene.analysis, "continuation", "load") == "load"
+    if rod is None:  # a structure of rods (rods:): h/2 on every rod at once
+        main = solve(scene, files=True)
+        if not (estimable and all(r.error_estimate for r in scene.rods)):
+            return main.out
+        ref = solve(_with_elements(scene, 2), files=False)
+        est = compare_rod_runs(main, ref)
+        _log_estimate(est)
+        main.out["error_estimate"] = O.plain(est)
+        return main.out
     if rod.accuracy is not None:
         if not estimable:
             from rodfem.errors import SceneError
@@ -344,6 +383,10 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
 
 
 def _with_elements(scene, n: int):
+    """The scene on n elements; a structure's (``rods:``) every rod on n times its own."""
+    if scene.rod is None:
+        return dataclasses.replace(scene, rods=tuple(
+            dataclasses.replace(r, elements=int(n) * r.elements) for r in scene.rods))
     return dataclasses.replace(scene, rod=dataclasses.replace(scene.rod, elements=int(n)))
 
 

@@ -144,6 +144,8 @@ def _accuracy_lines(res: dict) -> list[str]:
             v = (est.get(group) or {}).get(k) if group else est.get(k)
             if v is not None:
                 parts.append(f"{label} {v:.2g}")
+        for name, r in (est.get("rods") or {}).items():  # a structure: each rod's tip
+            parts.append(f"{name} tip {r.get('position', 0.0):.2g} / {r.get('rotation', 0.0):.2g}")
         how = "h/2" if est.get("method") == "h/2" else "Richardson, 3 meshes"
         lines.append(f"error estimate ({how}, relative): " + (", ".join(parts) or "-")
                      + f"   [{est.get('time', 0.0):.2f} s]")

@@ -129,10 +129,11 @@ class RodSolve:
         out = self.kind.run(built, scene.analysis, ctx)
         nodes = gather_nodes(built.model)
         u_max = float(np.linalg.norm(nodes["x"] - nodes["X"], axis=1).max())
+        rods = (scene.rod,) if scene.rod is not None else scene.rods
         return RodRun(out, length=float(nodes["s"][-1] - nodes["s"][0]), u_max=u_max,
                       dofs=int(out.get("dofs", 0)),
-                      elements=scene.rod.elements if scene.rod is not None else 0,
-                      degree=scene.rod.degree if scene.rod is not None else 0,
+                      elements=sum(r.elements for r in rods),
+                      degree=min(r.degree for r in rods),  # the slowest rod's rate governs
                       seconds=time.perf_counter() - t0)
 
 

@@ -346,6 +346,10 @@ class ErrorEstimate(Schema):
     critical_load_factors: float | None = key(None, doc="|error of buckling."
                                               "critical_load_factors| / |factors|")
     limit_load_factor: float | None = key(None, doc="arc length: of `limit_load_factor`")
+    rods: dict | None = key(None, doc="a structure (`rods:`): of each rod's `rods.NAME.tip`, "
+                            "{NAME: {position, rotation}} (positions relative to the rod's tip "
+                            "displacement, or the structure's largest displacement for a tip "
+                            "that does not move)")
     each: EstimateEach | None = key(None, doc="per-mode / per-factor estimates")
     order: dict | None = key(None, doc="solid: the convergence order observed per quantity "
                              "(used in Richardson's extrapolation)")

@@ -442,8 +442,9 @@ class Scene(Schema):
                           f"{one}; in a structure give each rod its own section")
         for i, r in enumerate(self.rods or ()):
             if r.accuracy is not None:
-                raise Invalid(f"rods[{i}].accuracy", f"is for {one}: structures of rods have "
-                              "no error estimate yet", "refine by hand (rods[*].elements)")
+                raise Invalid(f"rods[{i}].accuracy", f"is for {one}: a structure of rods has "
+                              "its error estimate (h/2 on every rod) but no refinement loop yet",
+                              "refine by hand (rods[*].elements), reading error_estimate.rods")
             if isinstance(getattr(r.section, "stations", None), tuple):
                 raise Invalid(f"rods[{i}].section.stations", "a section varying along a rod is "
                               f"for {one}; in a structure give each rod its own section")
