@@ -78,8 +78,8 @@ __all__ = ["quantities", "pair_estimate", "richardson_estimate", "observed_order
 log = logging.getLogger("rodfem")
 
 #: a tip moving less than this fraction of the run's largest displacement is still: its position
-#: error is relative to that largest displacement, not to its own (round-off or discretisation
-#: noise: the solid shaft in torsion, whose tip centroid moves 1.4e-5 of the surface's rotation)
+#: error is relative to that largest displacement, not to its own (discretisation noise: the
+#: solid shaft in torsion of E = 1, whose tip centroid moved 6e-11 while its surface moved 0.066)
 STILL_TIP = 1e-3
 #: the analyses whose results are estimated (dynamic runs have no estimate)
 ESTIMABLE = ("static", "buckling", "modal")
@@ -357,25 +357,17 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     rod = scene.rod
     kind = scene.analysis.kind
     estimable = kind in ESTIMABLE and getattr(scene.analysis, "continuation", "load") == "load"
-    if rod is None:  # a structure of rods (rods:): h/2 on every rod at once
-        main = solve(scene, files=True)
-        if not (estimable and all(r.error_estimate for r in scene.rods)):
-            return main.out
-        ref = solve(_with_elements(scene, 2), files=False)
-        est = compare_rod_runs(main, ref)
-        _log_estimate(est)
-        main.out["error_estimate"] = O.plain(est)
-        return main.out
-    if rod.accuracy is not None:
+    if rod is not None and rod.accuracy is not None:
         if not estimable:
             from rodfem.errors import SceneError
             raise SceneError(f"rod.accuracy: the {kind} analysis has no error estimate "
                              "(static with continuation: load, buckling and modal do)")
         return refine_rod(scene, solve)
     main = solve(scene, files=True)
-    if not (rod.error_estimate and estimable):
+    rods = (rod,) if rod is not None else scene.rods  # a structure (rods:): every rod at once
+    if not (estimable and all(r.error_estimate for r in rods)):
         return main.out
-    ref = solve(_with_elements(scene, 2 * rod.elements), files=False)
+    ref = solve(_doubled(scene), files=False)
     est = compare_rod_runs(main, ref)
     _log_estimate(est)
     main.out["error_estimate"] = O.plain(est)
@@ -383,11 +375,15 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
 
 
 def _with_elements(scene, n: int):
-    """The scene on n elements; a structure's (``rods:``) every rod on n times its own."""
-    if scene.rod is None:
-        return dataclasses.replace(scene, rods=tuple(
-            dataclasses.replace(r, elements=int(n) * r.elements) for r in scene.rods))
     return dataclasses.replace(scene, rod=dataclasses.replace(scene.rod, elements=int(n)))
+
+
+def _doubled(scene):
+    """The scene on twice the elements: its rod's, or every rod's of a structure (``rods:``)."""
+    if scene.rod is not None:
+        return _with_elements(scene, 2 * scene.rod.elements)
+    return dataclasses.replace(scene, rods=tuple(
+        dataclasses.replace(r, elements=2 * r.elements) for r in scene.rods))
 
 
 def _log_estimate(est: O.ErrorEstimate) -> None:

@@ -105,19 +105,14 @@ def test_estimate_of_the_nu0_cantilever_is_honest(L, size):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("size", [0.5, 0.35])
+@pytest.mark.parametrize("size", [0.5, pytest.param(0.35, marks=pytest.mark.xfail(
+    strict=True, reason="a known over-estimate (32x): the two coarser meshes (7 and 11 "
+    "elements around the circle) are off by -9.7e-5 and -1.2e-4, the reported one by +7.7e-6; "
+    "no order is observable, and the estimate (2.5e-4) flags itself as a bound"))])
 def test_estimate_of_the_shaft_in_torsion_is_honest(size):
-    """Within a factor 3 where the three meshes show an order; where they do not (the note says
-    pre-asymptotic, order 1: a bound), a bound: the true error is at most 3 times it. At size
-    0.35 the two coarser meshes (7 and 11 elements around the circle) are off by -9.7e-5 and
-    -1.2e-4, the reported one by +7.7e-6: no order is observable, and the bound is 2.5e-4."""
     sc, angle = shaft(size=size)
-    out = run_scene(sc)
-    ratio, true = _ratio_twist(out, angle)
-    if "tip.rotation" in out["error_estimate"]["note"]:  # a bound
-        assert ratio <= HONEST, (ratio, true)
-    else:
-        assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
+    ratio, true = _ratio_twist(run_scene(sc), angle)
+    assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
 
 
 @pytest.mark.slow
