@@ -182,7 +182,7 @@ def cmd_analyze(args, rank0: bool, verbose: bool, quiet: bool) -> int:
     comm = MPI.COMM_WORLD
     json_out = args.json
     say = (lambda *a: None) if quiet or not rank0 else (
-        (lambda *a: print(*a, file=sys.stderr)) if json_out == "-" else print)
+        clikit.to_stderr if json_out == "-" else print)
 
     def fail(code: int, message: str, out: Path | None = None, name: str = "") -> int:
         clikit.print_error("crosssections", message, rank=comm.rank,
@@ -342,7 +342,7 @@ def _configure_logging(level: int, rank0: bool) -> None:
     for h in list(lg.handlers):
         if getattr(h, "_crosssections_cli", False):
             lg.removeHandler(h)
-    h = logging.StreamHandler(sys.stderr)
+    h = clikit.StderrLines()
     h.setFormatter(logging.Formatter("crosssections: %(message)s"))
     h._crosssections_cli = True  # type: ignore[attr-defined]
     lg.addHandler(h)

@@ -14,15 +14,17 @@ Exit codes (both tools):
 from __future__ import annotations
 
 import json
+import logging
 import os
 import pathlib
 import sys
 import tempfile
+import time
 from typing import Any
 
 __all__ = ["EXIT_OK", "EXIT_NOT_CONVERGED", "EXIT_INPUT", "EXIT_INTERNAL", "one_line",
            "check_output_path", "write_json_atomic", "print_error", "json_default",
-           "form_cache_is_cold", "json_text"]
+           "form_cache_is_cold", "json_text", "to_stderr", "StderrLines"]
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -32,10 +34,65 @@ def one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+def _unread(fd: int) -> int:
+    """Bytes written to the pipe ``fd`` that its reader has not read yet (0 if not a pipe)."""
+    import fcntl
+    import stat
+    import struct
+    import termios
+
+    try:
+        if not stat.S_ISFIFO(os.fstat(fd).st_mode):
+            return 0
+        return int(struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0"))[0])
+    except (OSError, ValueError):
+        return 0
+
+
+#: under mpirun, the pause before a line on stderr that lets mpirun read stdout first (a pty,
+#: whose unread bytes cannot be counted from this side)
+MPIRUN_STDOUT_PAUSE = 0.02
+
+
+def to_stderr(*parts: object) -> None:
+    """``print(*parts, file=sys.stderr)`` as one whole line on stderr, also under mpirun.
+
+    Open MPI 5's mpirun (5.0.7 here) forwards a rank's stdout and stderr through PMIx, which
+    keeps the unterminated end of a read ("residual") and prepends it to that process's next
+    output *on either stream* (openpmix/openpmix#3858). So a table's last, partly read line on
+    stdout came out in front of our one-line error on stderr, and ``print``'s two writes (the
+    text, then the newline: Python's stderr writes through) left the error's text on stdout and
+    its newline on stderr; CI lost an error line that way. The care: one write; under mpirun
+    (``PMIX_RANK`` set) a pause of :data:`MPIRUN_STDOUT_PAUSE` for mpirun to read stdout (a pty)
+    before it, and the wait until mpirun has read stderr (a pipe, counted) after it.
+    """
+    under_mpirun = "PMIX_RANK" in os.environ
+    sys.stdout.flush()
+    if under_mpirun:
+        time.sleep(MPIRUN_STDOUT_PAUSE)
+    sys.stderr.write(" ".join(map(str, parts)) + "\n")
+    sys.stderr.flush()
+    if under_mpirun:
+        start = time.monotonic()
+        while _unread(sys.stderr.fileno()) and time.monotonic() - start < 0.5:
+            time.sleep(0.001)
+
+
+class StderrLines(logging.Handler):
+    """A logging handler writing each record with :func:`to_stderr` (whole lines under
+    mpirun)."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            to_stderr(self.format(record))
+        except Exception:  # logging's own contract: a handler never raises
+            self.handleError(record)
+
+
 def print_error(tool: str, message: str, *, rank: int = 0, kind: str = "error") -> None:
     """``TOOL: error: MESSAGE`` on stderr, once (rank 0 only)."""
     if rank == 0:
-        print(f"{tool}: {kind}: {one_line(message)}", file=sys.stderr, flush=True)
+        to_stderr(f"{tool}: {kind}: {one_line(message)}")
 
 
 class OutputPathError(ValueError):
@@ -135,7 +192,7 @@ def compiling() -> None:
     the armed first-run notice to standard error, once."""
     global _compile_notice
     if _compile_notice:
-        print(_compile_notice, file=sys.stderr, flush=True)
+        to_stderr(_compile_notice)
         _compile_notice = None
 
 

@@ -204,7 +204,7 @@ def main(argv=None) -> int:
     verbose = getattr(args, "verbose", False)
     quiet = getattr(args, "quiet", False)
     logging.basicConfig(level=logging.INFO if verbose and rank0 else logging.WARNING,
-                        format="rodfem: %(message)s")
+                        format="rodfem: %(message)s", handlers=[clikit.StderrLines()])
     if args.command == "schema":
         from rodfem.schema import scene_json_schema
         from rodfem.schema.out import out_json_schema
@@ -225,7 +225,7 @@ def _run(args, rank0: bool, verbose: bool, quiet: bool) -> int:
     json_out = args.json_out
     # the summary goes to stderr when OUT goes to stdout
     say = (lambda *a: None) if quiet or not rank0 else (
-        (lambda *a: print(*a, file=sys.stderr)) if json_out == "-" else print)
+        clikit.to_stderr if json_out == "-" else print)
 
     def fail(code: int, message: str, kind: str = "error") -> int:
         clikit.print_error("rodfem", message, rank=0 if rank0 else 1, kind=kind)

@@ -14,6 +14,7 @@ import contextlib
 import io
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -294,3 +295,34 @@ def test_first_run_notice_comes_only_when_forms_are_compiled(tmp_path, monkeypat
     assert code == 0 and err.count("first run on this machine") == 1
     code, _, err = run("analyze", write(tmp_path, "r.yaml", RECT), "-q")
     assert code == 0 and err == ""
+
+
+@pytest.mark.mpi
+def test_error_lines_stay_whole_beside_stdout_under_mpirun(tmp_path):
+    """clikit.to_stderr under mpirun -n 2: 100 blocks of 50 table lines on stdout (print, which
+    writes a line in pieces), each followed by one error line. Open MPI 5's PMIx prepends a
+    stream's unread line end to the next output on either stream (openpmix/openpmix#3858);
+    with a plain print(..., file=sys.stderr) only 41-68 of the 100 error lines came out whole
+    here (3 runs), and CI lost the one line of
+    test_several_specs_under_mpi_are_spread_over_the_ranks that way; with to_stderr 300 of 300.
+    Every line whole, on its own stream, in order, is the contract."""
+    import subprocess
+
+    from conftest import MPI_ENV, PYTHON, ROOT
+
+    script = tmp_path / "lines.py"
+    script.write_text(
+        "from mpi4py import MPI\n"
+        "from crosssections import clikit\n"
+        "if MPI.COMM_WORLD.rank == 0:\n"
+        "    for k in range(100):\n"
+        "        for i in range(50):\n"
+        "            print('table line', k, i)\n"
+        "        clikit.print_error('crosssections', f'number {k}')\n")
+    env = dict(os.environ, **MPI_ENV, PYTHONPATH=str(ROOT))
+    p = subprocess.run(["mpirun", "-n", "2", "--mca", "btl", "self,sm", PYTHON, str(script)],
+                       capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert p.stderr.splitlines() == [f"crosssections: error: number {k}" for k in range(100)]
+    assert p.stdout.splitlines() == [f"table line {k} {i}" for k in range(100) for i in range(50)]
+
