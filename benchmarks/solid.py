@@ -234,7 +234,10 @@ def mesh_estimate(h, q):
     return abs(c) * h[2] ** p, p
 
 
-def run_mpi(scene):
+def run_mpi(scene, ranks: int = 2):
+    """``run_scene(scene)`` in a fresh process under ``mpirun -n ranks`` (forms warm from the
+    disk cache): OUT, with ``wall_total`` (run_scene's wall time on rank 0) and
+    ``process_time`` (the whole mpirun)."""
     mpirun = shutil.which("mpirun")
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                PYTHONPATH=str(ROOT))
@@ -243,7 +246,8 @@ def run_mpi(scene):
             "o['wall_total']=time.perf_counter()-t;"
             "MPI.COMM_WORLD.rank==0 and print('OUT='+json.dumps(o))")
     t = time.perf_counter()
-    p = subprocess.run([mpirun, "-n", "2", "--mca", "btl", "self,sm", sys.executable, "-c", code,
+    p = subprocess.run([mpirun, "-n", str(ranks), "--mca", "btl", "self,sm", sys.executable,
+                        "-c", code,
                         json.dumps(scene)], capture_output=True, text=True, env=env)
     if p.returncode:
         raise RuntimeError(p.stderr[-2000:])
@@ -266,8 +270,8 @@ def square_cantilever(size=None, *, solver=None, clamp="full", **solid):
             "solid": sol}
 
 
-#: in-plane sizes of the solver rows (axial layers twice as thick): 29k to 620k dofs
-SOLVER_SIZES = (0.25, 0.18, 0.125, 0.1, 0.085)
+#: in-plane sizes of the solver rows (axial layers twice as thick): 29k to 850k dofs
+SOLVER_SIZES = (0.25, 0.18, 0.125, 0.1, 0.085, 0.075)
 #: MUMPS is not run above this many dofs (574k dofs took 13.4 GB on one rank and was killed on
 #: this 24 GB machine with the iterative rows' process beside it)
 DIRECT_UP_TO = 400_000
@@ -276,7 +280,13 @@ DIRECT_UP_TO = 400_000
 def solver_rows(mpi: bool, sizes=SOLVER_SIZES):
     """MUMPS against CG + GAMG by size, one solve each (no error estimate), on 1 rank (and 2
     with ``mpi``): the rows that set ``solid.solver: auto``'s threshold
-    (rodfem.solid.runs.ITERATIVE_FROM)."""
+    (rodfem.solid.runs.ITERATIVE_FROM).
+
+    With ``mpi`` both rank counts run side by side in the same way: each solve in a fresh
+    process of its own (``mpirun -n 1``, ``mpirun -n 2``), timed inside by run_scene's wall
+    time. (Timed in the benchmark's own process, which had just held the larger MUMPS
+    factorisations, the 1-rank solve at 574k dofs took 50.2 s against 45 s in a fresh one, and
+    the 2-rank process beside it 33.8 s against 23.5-24.0 s.)"""
     rows = []
     for size in sizes:
         row = {"size": size}
@@ -285,13 +295,15 @@ def solver_rows(mpi: bool, sizes=SOLVER_SIZES):
                 row.update(direct_1=None, direct_2=None, tip_direct=None)
                 continue
             scene = square_cantilever(size, solver=solver, error_estimate=False)
-            t = time.perf_counter()
-            out = run_scene(scene)
-            row[f"{solver}_1"] = time.perf_counter() - t
+            if mpi:  # side by side: 1 and 2 ranks each in a fresh process of its own
+                out = run_mpi(scene, 1)
+                row[f"{solver}_1"] = out["wall_total"]
+                row[f"{solver}_2"] = run_mpi(scene, 2)["wall_total"]
+            else:
+                t = time.perf_counter()
+                out = run_scene(scene)
+                row[f"{solver}_1"] = time.perf_counter() - t
             row["dofs"], row[f"tip_{solver}"] = out["dofs"], out["tip"]["displacement"][2]
-            if mpi:
-                par = run_mpi(scene)
-                row[f"{solver}_2"] = par["wall_total"]
             print(f"solvers: size {size}: {row}", file=sys.stderr, flush=True)
         rows.append(row)
     return rows
@@ -322,6 +334,9 @@ def print_solver_rows(rows, mpi: bool):
         line += (" - |" if r["tip_direct"] is None else
                  f" {abs(r['tip_iterative'] / r['tip_direct'] - 1):.1e} |")
         print(line)
+    if mpi:
+        print("\nEach time is run_scene's wall time (mesh, set-up, solve; forms warm from the "
+              "disk cache) in a fresh process of its own, `mpirun -n 1` and `mpirun -n 2` alike.")
     if any(r["direct_1"] is None for r in rows):
         print(f"\nMUMPS is not run above {DIRECT_UP_TO} dofs (at 574k dofs it took 13.4 GB on "
               "one rank and was killed on this 24 GB machine).")

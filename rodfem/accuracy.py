@@ -24,8 +24,9 @@ Rotations are compared as rotation vectors relative to the reported run's rotati
 the factor of the lowest degree), the top-level ``reactions``, frequencies and critical load
 factors as for one rod, and each rod's ``tip`` under ``error_estimate.rods.NAME`` (position and
 rotation, scaled by the structure's length and largest displacement, so that a rod cut in two
-and joined rigidly has the estimates of the uncut rod: tests/test_accuracy.py). There is no
-``accuracy`` loop for structures yet (``rods[*].accuracy`` is refused by name).
+and joined rigidly has the estimates of the uncut rod: tests/test_accuracy.py). Their
+``accuracy`` loop (``rods[*].accuracy``) refines every rod by the same factor to the smallest
+tol given (:func:`refine_rod`).
 
 **Rods: h/2.** The same scene on twice the elements and the same degree; the error of the
 reported result q_h is estimated by Richardson's extrapolation with the rate of the rod's
@@ -347,6 +348,18 @@ def compare_rod_runs(a: RodRun, b: RodRun, *, seconds: float | None = None) -> O
                          note=why)
 
 
+def _rods(scene) -> tuple:
+    """The scene's rod blocks: its one ``rod``, or every rod of a structure (``rods:``)."""
+    return (scene.rod,) if scene.rod is not None else tuple(scene.rods)
+
+
+def _accuracy_key(scene) -> str:
+    if scene.rod is not None:
+        return "rod.accuracy"
+    i = next(i for i, r in enumerate(scene.rods) if r.accuracy is not None)
+    return f"rods[{i}].accuracy"
+
+
 def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     """A rod scene with its error estimate (or its accuracy loop): OUT.
 
@@ -354,17 +367,16 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     solves run with ``files=False`` (no output files, no progress bar) and the section solved
     once.
     """
-    rod = scene.rod
     kind = scene.analysis.kind
     estimable = kind in ESTIMABLE and getattr(scene.analysis, "continuation", "load") == "load"
-    if rod is not None and rod.accuracy is not None:
+    rods = _rods(scene)  # a structure (rods:): every rod at once
+    if any(r.accuracy is not None for r in rods):
         if not estimable:
             from rodfem.errors import SceneError
-            raise SceneError(f"rod.accuracy: the {kind} analysis has no error estimate "
-                             "(static with continuation: load, buckling and modal do)")
+            raise SceneError(f"{_accuracy_key(scene)}: the {kind} analysis has no error "
+                             "estimate (static with continuation: load, buckling and modal do)")
         return refine_rod(scene, solve)
     main = solve(scene, files=True)
-    rods = (rod,) if rod is not None else scene.rods  # a structure (rods:): every rod at once
     if not (estimable and all(r.error_estimate for r in rods)):
         return main.out
     ref = solve(_doubled(scene), files=False)
@@ -374,16 +386,19 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     return main.out
 
 
-def _with_elements(scene, n: int):
-    return dataclasses.replace(scene, rod=dataclasses.replace(scene.rod, elements=int(n)))
+def _with_elements(scene, counts: Sequence[int]):
+    """The scene with its rods on these numbers of elements (one per rod, in order)."""
+    if scene.rod is not None:
+        return dataclasses.replace(scene, rod=dataclasses.replace(scene.rod,
+                                                                  elements=int(counts[0])))
+    return dataclasses.replace(scene, rods=tuple(
+        dataclasses.replace(r, elements=int(n)) for r, n in zip(scene.rods, counts,
+                                                                 strict=True)))
 
 
 def _doubled(scene):
     """The scene on twice the elements: its rod's, or every rod's of a structure (``rods:``)."""
-    if scene.rod is not None:
-        return _with_elements(scene, 2 * scene.rod.elements)
-    return dataclasses.replace(scene, rods=tuple(
-        dataclasses.replace(r, elements=2 * r.elements) for r in scene.rods))
+    return _with_elements(scene, [2 * r.elements for r in _rods(scene)])
 
 
 def _log_estimate(est: O.ErrorEstimate) -> None:
@@ -393,57 +408,70 @@ def _log_estimate(est: O.ErrorEstimate) -> None:
 
 def refine_rod(scene, solve: Callable[..., RodRun]) -> dict:
     """``rod.accuracy: tol``: elements refined (degree kept) until the h/2 estimate of every
-    key is below tol (module docstring); OUT of the level reached, with ``accuracy``."""
-    rod = scene.rod
-    tol, p = float(rod.accuracy), rod.degree
+    key is below tol (module docstring); OUT of the level reached, with ``accuracy``.
+
+    A structure (``rods[*].accuracy``): the smallest tol given on its rods, every rod refined
+    by the same factor (the rods' errors meet in the joints and in the structure's reactions
+    and frequencies), the rate of the lowest degree; a level's ``elements`` are the structure's
+    total.
+    """
+    rods = _rods(scene)
+    tol = min(float(r.accuracy) for r in rods if r.accuracy is not None)
+    p = min(r.degree for r in rods)
     rate = 2.0 * p
     t0 = time.perf_counter()
-    runs: dict[int, RodRun] = {}
+    runs: dict[tuple[int, ...], RodRun] = {}
 
-    def get(n: int) -> RodRun:
-        if n not in runs:
-            runs[n] = solve(_with_elements(scene, n), files=False)
-        return runs[n]
+    def get(counts: tuple[int, ...]) -> RodRun:
+        if counts not in runs:
+            runs[counts] = solve(_with_elements(scene, counts), files=False)
+        return runs[counts]
 
-    n = rod.elements
+    n = tuple(r.elements for r in rods)
     levels: list[O.AccuracyLevel] = []
     reached, message, est = False, "", None
     previous = math.inf
     while True:
-        a, b = get(n), get(2 * n)
+        a, b = get(n), get(tuple(2 * k for k in n))
         est = compare_rod_runs(a, b)
         levels.append(O.AccuracyLevel(dofs=a.dofs, time=a.seconds, estimate=est.max,
-                                      elements=n, degree=p))
-        log.info("accuracy: %d elements (P%d, %d dofs): estimate %.3g (tol %.3g)", n, p, a.dofs,
-                 est.max, tol)
+                                      elements=sum(n), degree=p))
+        log.info("accuracy: %d elements (P%d, %d dofs): estimate %.3g (tol %.3g)", sum(n), p,
+                 a.dofs, est.max, tol)
         if est.note.startswith("no estimate"):
             message = est.note
             break
         if est.max <= tol:
             reached = True
             break
-        if len(levels) >= MAX_LEVELS or 2 * n > MAX_ROD_ELEMENTS:
+        if len(levels) >= MAX_LEVELS or 2 * sum(n) > MAX_ROD_ELEMENTS:
             message = (f"tol {tol:g} not reached within {len(levels)} levels / "
                        f"{MAX_ROD_ELEMENTS} elements: the estimate is {est.max:.3g} at "
-                       f"{n} elements")
+                       f"{sum(n)} elements")
             break
         if est.max > 0.5 * previous and len(levels) > 1:
             message = (f"tol {tol:g} not reached: the estimate stopped decreasing at "
-                       f"{est.max:.3g} ({n} elements: round-off, or the rate is not 2p)")
+                       f"{est.max:.3g} ({sum(n)} elements: round-off, or the rate is not 2p)")
             break
         previous = est.max
-        predicted = math.ceil(n * (est.max / (0.5 * tol)) ** (1.0 / rate))
-        n = min(max(2 * n, predicted), MAX_ROD_ELEMENTS)
+        factor = (est.max / (0.5 * tol)) ** (1.0 / rate)
+        grown = [max(2 * k, math.ceil(k * factor)) for k in n]
+        if sum(grown) > MAX_ROD_ELEMENTS:  # the largest level the limit allows
+            grown = [max(1, k * MAX_ROD_ELEMENTS // sum(grown)) for k in grown]
+        n = tuple(grown)
     final = runs[n]
     if any(getattr(scene.output, k) for k in ("png", "plot", "diagrams", "xdmf", "vtx")):
         final = solve(_with_elements(scene, n), files=True)  # the files need every step
     out = final.out
     if not reached and message:
-        log.warning("rod.accuracy: %s", message)
-        out.setdefault("warnings", []).append(f"rod.accuracy: {message}")
+        key = _accuracy_key(scene)
+        log.warning("%s: %s", key, message)
+        out.setdefault("warnings", []).append(f"{key}: {message}")
     out["error_estimate"] = O.plain(est)
     out["accuracy"] = O.plain(O.Accuracy(
         tol=tol, reached=reached, levels=tuple(levels),
         strategy=f"h: elements predicted from the rate h^{2 * p} (at least doubled), degree "
-                 f"{p} kept", time=time.perf_counter() - t0, message=message))
+                 f"{p} kept" + ("" if scene.rod is not None else
+                                "; every rod of the structure by the same factor"),
+        time=time.perf_counter() - t0, message=message))
     return out

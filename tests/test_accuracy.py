@@ -305,3 +305,43 @@ def test_a_structure_is_estimated_rod_by_rod():
     off = copy.deepcopy(two)
     off["rods"][1]["error_estimate"] = False
     assert "error_estimate" not in run(off)
+
+
+def test_a_structure_refines_to_its_accuracy():
+    """rods[*].accuracy: the two-rod cantilever of the test above refined, every rod by the same
+    factor, to the smallest tol given on its rods (1e-6 of 1e-3 and 1e-6); the tip rotation's
+    true error against q L^3 / (6 EI) ([TB], as above) is below tol and within the honesty
+    window of its estimate. A rod that skips the estimate contradicts the loop: refused by
+    name."""
+    from rodfem.errors import SceneError
+    from structure_fixtures import straight_rod
+
+    L, EI, GA, q = 2.0, 100.0, 5e3, 1e-6
+    sec = {"EA": 1e4, "GA1": GA, "GA2": GA, "GJ": 80.0, "EI1": EI, "EI2": EI}
+    two = {"rods": [straight_rod("a", (0, 0, 0), (L / 2, 0, 0), elements=2, degree=1),
+                    straight_rod("b", (L / 2, 0, 0), (L, 0, 0), elements=2, degree=1)],
+           "section": sec, "joints": [{"connect": [["a", "end"], ["b", "start"]]}],
+           "supports": [{"at": {"rod": "a", "s": "start"}, "clamp": True}],
+           "loads": [{"rods": ["a", "b"], "distributed": [0, q, 0]}],
+           "analysis": {"kind": "static"}}
+    two["rods"][0]["accuracy"], two["rods"][1]["accuracy"] = 1e-3, 1e-6
+    out = run(two)
+    acc, est = out["accuracy"], out["error_estimate"]
+    assert acc["reached"] and acc["tol"] == 1e-6 and "every rod" in acc["strategy"]
+    lv = acc["levels"]
+    assert lv[0]["elements"] == 4 and lv[0]["degree"] == 1 and len(lv) >= 2
+    assert all(b["elements"] >= 2 * a["elements"] and b["dofs"] > a["dofs"]
+               for a, b in zip(lv, lv[1:]))
+    assert lv[-1]["estimate"] == est["max"] <= 1e-6
+    assert lv[-1]["elements"] == est["meshes"][0]["elements"] // 2  # the h/2 partner
+    tip = out["rods"]["b"]["tip"]
+    th = np.linalg.norm(log_so3(np.asarray(tip["rotation"])))
+    scale = max(th, np.linalg.norm(tip["displacement"]) / L)  # rodfem.accuracy.quantities
+    true = abs(th - q * L**3 / (6 * EI)) / scale
+    assert true <= 1e-6
+    assert true > FLOOR and 1 / HONEST <= true / est["rods"]["b"]["rotation"] <= HONEST
+    bad = copy.deepcopy(two)
+    del bad["rods"][1]["accuracy"]
+    bad["rods"][1]["error_estimate"] = False
+    with pytest.raises(SceneError, match=r"rods\[1\]\.error_estimate.*rods\[0\]\.accuracy"):
+        run(bad)

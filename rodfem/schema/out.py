@@ -322,7 +322,7 @@ class EstimateMesh(Schema):
 
     dofs: int = key(doc="degrees of freedom")
     time: float = key(doc="seconds of that solve (the whole run of that mesh)", unit="time")
-    elements: int | None = key(None, doc="rod: elements")
+    elements: int | None = key(None, doc="rod: elements (a structure: over all its rods)")
     degree: int | None = key(None, doc="polynomial degree")
     size: float | None = key(None, doc="solid: in-plane mesh size", unit="length")
     axial_size: float | None = key(None, doc="solid: layer thickness", unit="length")
@@ -369,7 +369,7 @@ class AccuracyLevel(Schema):
     time: float = key(doc="seconds of this level's solve", unit="time")
     estimate: float | None = _null(doc="the largest error estimate at this level (null: not "
                                    "yet estimated, the solid's first two levels)")
-    elements: int | None = key(None, doc="rod: elements")
+    elements: int | None = key(None, doc="rod: elements (a structure: over all its rods)")
     degree: int | None = key(None, doc="polynomial degree")
     size: float | None = key(None, doc="solid: in-plane mesh size",
                              unit="length")
@@ -379,8 +379,8 @@ class AccuracyLevel(Schema):
 
 @schema_class
 class Accuracy(Schema):
-    """Accuracy on demand (``rod.accuracy`` / ``solid.accuracy``): the refinement that reached
-    the tolerance."""
+    """Accuracy on demand (``rod.accuracy``, ``rods[*].accuracy`` / ``solid.accuracy``): the
+    refinement that reached the tolerance."""
 
     tol: float = key(doc="the relative tolerance asked for")
     reached: bool = key(doc="the reported results have an error estimate below `tol`")
@@ -456,8 +456,8 @@ class Out(Schema):
     error_estimate: ErrorEstimate | None = key(None, doc="estimated relative discretisation "
                                                "errors of the results, mirroring their keys "
                                                "(rodfem.accuracy)")
-    accuracy: Accuracy | None = key(None, doc="the refinement of `rod.accuracy` / "
-                                    "`solid.accuracy`")
+    accuracy: Accuracy | None = key(None, doc="the refinement of `rod.accuracy` (a structure: "
+                                    "`rods[*].accuracy`) / `solid.accuracy`")
     files: dict = key(default_factory=dict, doc="paths written")
     timings: dict | None = key(None, doc="seconds per phase")
     wall_time: float | None = key(None, doc="seconds, the whole run in the process")

@@ -174,7 +174,9 @@ class RodBlock(Schema):
         "Static (load control), buckling and modal analyses")
     accuracy: float | None = key(
         None, gt=0, lt=1, doc="relative tolerance: refine the mesh (more elements, the same "
-        "degree) until every error estimate is below it; OUT `accuracy` lists the levels",
+        "degree) until every error estimate is below it; OUT `accuracy` lists the levels. In a "
+        "structure (`rods[*]`): every rod refined by the same factor, to the smallest "
+        "`accuracy` given on its rods",
         default_doc="none: the mesh of `elements` and `degree`")
 
     def __check__(self):

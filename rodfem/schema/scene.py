@@ -440,11 +440,13 @@ class Scene(Schema):
         if isinstance(getattr(self.section, "stations", None), tuple):
             raise Invalid("section.stations", "a section varying along a rod is for "
                           f"{one}; in a structure give each rod its own section")
+        tols = [i for i, r in enumerate(self.rods or ()) if r.accuracy is not None]
+        for j, r in enumerate(self.rods or ()):
+            if tols and not r.error_estimate:
+                raise Invalid(f"rods[{j}].error_estimate", f"is false, but rods[{tols[0]}]."
+                              "accuracy refines the whole structure until its error estimate "
+                              "(every rod's) is below it", "remove one of the two")
         for i, r in enumerate(self.rods or ()):
-            if r.accuracy is not None:
-                raise Invalid(f"rods[{i}].accuracy", f"is for {one}: a structure of rods has "
-                              "its error estimate (h/2 on every rod) but no refinement loop yet",
-                              "refine by hand (rods[*].elements), reading error_estimate.rods")
             if isinstance(getattr(r.section, "stations", None), tuple):
                 raise Invalid(f"rods[{i}].section.stations", "a section varying along a rod is "
                               f"for {one}; in a structure give each rod its own section")
