@@ -13,9 +13,9 @@ the sizes), its cost, and the case run without a size (``solid.accuracy`` 1e-3, 
 graded layers, the levels' dofs, time and error). The picture beside them: run time against
 error for every case. ``--mpi`` also runs the finest mesh of every case under ``mpirun -n 2``
 and reports its wall time and the difference from the serial answer. ``--large`` adds a
-0.2M-dof linear cantilever, direct against CG + GAMG, the solver rows by size (29k to 620k dofs,
-1 and 2 ranks with ``--mpi``: ``solid.solver: auto``'s threshold) and ``accuracy: 1e-4`` on the
-large cantilever (weak and full clamp).
+0.2M-dof linear cantilever, direct against CG + GAMG, the solver rows by size (29k to 850k dofs,
+1 and 2 ranks with ``--mpi``, each in a fresh process: ``solid.solver: auto``'s threshold) and
+``accuracy: 1e-4`` on the large cantilever (weak and full clamp).
 
 References, as in the tests: Timoshenko beam with the energy-consistent shear stiffness of
 crosssections (full clamp: the clamp's restraint of the Poisson contraction makes the 3D beam
