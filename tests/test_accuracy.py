@@ -272,26 +272,33 @@ def test_the_position_scale_of_a_still_tip():
     assert q(1e-20, 1e-20) == pytest.approx(2e-12)  # nothing moves: 1e-12 L
 
 
-def test_a_structure_is_estimated_rod_by_rod():
-    """A structure (rods:) is estimated by h/2 on every rod at once: a clamped cantilever under
-    a uniform load cut into two rods joined rigidly is the same discretisation as the one rod
-    of 4 P1 elements, and its last rod's tip estimate equals the rod's; both are honest against
-    the closed form of the tip rotation, q L^3 / (6 EI) (Timoshenko: shear does not turn the
-    sections' end; [TB], tests/test_rod_closed_forms.py)."""
+def _two_rod_cantilever():
+    """A clamped cantilever under a uniform load, cut into two rods of 2 P1 elements joined
+    rigidly: the scene and (L, EI, q)."""
     from structure_fixtures import straight_rod
 
     L, EI, GA, q = 2.0, 100.0, 5e3, 1e-6
     sec = {"EA": 1e4, "GA1": GA, "GA2": GA, "GJ": 80.0, "EI1": EI, "EI2": EI}
-    one = {"rod": {"centerline": {"kind": "straight", "start": [0, 0, 0], "end": [L, 0, 0]},
-                   "d1": [0, 0, 1], "elements": 4, "degree": 1},
-           "section": sec, "supports": [{"at": "start", "clamp": True}],
-           "loads": [{"distributed": [0, q, 0]}], "analysis": {"kind": "static"}}
     two = {"rods": [straight_rod("a", (0, 0, 0), (L / 2, 0, 0), elements=2, degree=1),
                     straight_rod("b", (L / 2, 0, 0), (L, 0, 0), elements=2, degree=1)],
            "section": sec, "joints": [{"connect": [["a", "end"], ["b", "start"]]}],
            "supports": [{"at": {"rod": "a", "s": "start"}, "clamp": True}],
            "loads": [{"rods": ["a", "b"], "distributed": [0, q, 0]}],
            "analysis": {"kind": "static"}}
+    return two, (L, EI, q)
+
+
+def test_a_structure_is_estimated_rod_by_rod():
+    """A structure (rods:) is estimated by h/2 on every rod at once: a clamped cantilever under
+    a uniform load cut into two rods joined rigidly is the same discretisation as the one rod
+    of 4 P1 elements, and its last rod's tip estimate equals the rod's; both are honest against
+    the closed form of the tip rotation, q L^3 / (6 EI) (Timoshenko: shear does not turn the
+    sections' end; [TB], tests/test_rod_closed_forms.py)."""
+    two, (L, EI, q) = _two_rod_cantilever()
+    one = {"rod": {"centerline": {"kind": "straight", "start": [0, 0, 0], "end": [L, 0, 0]},
+                   "d1": [0, 0, 1], "elements": 4, "degree": 1},
+           "section": two["section"], "supports": [{"at": "start", "clamp": True}],
+           "loads": [{"distributed": [0, q, 0]}], "analysis": {"kind": "static"}}
     r1, r2 = run(one), run(two)
     e1, e2 = r1["error_estimate"], r2["error_estimate"]
     assert e2["method"] == "h/2" and set(e2["rods"]) == {"a", "b"}
@@ -314,16 +321,8 @@ def test_a_structure_refines_to_its_accuracy():
     window of its estimate. A rod that skips the estimate contradicts the loop: refused by
     name."""
     from rodfem.errors import SceneError
-    from structure_fixtures import straight_rod
 
-    L, EI, GA, q = 2.0, 100.0, 5e3, 1e-6
-    sec = {"EA": 1e4, "GA1": GA, "GA2": GA, "GJ": 80.0, "EI1": EI, "EI2": EI}
-    two = {"rods": [straight_rod("a", (0, 0, 0), (L / 2, 0, 0), elements=2, degree=1),
-                    straight_rod("b", (L / 2, 0, 0), (L, 0, 0), elements=2, degree=1)],
-           "section": sec, "joints": [{"connect": [["a", "end"], ["b", "start"]]}],
-           "supports": [{"at": {"rod": "a", "s": "start"}, "clamp": True}],
-           "loads": [{"rods": ["a", "b"], "distributed": [0, q, 0]}],
-           "analysis": {"kind": "static"}}
+    two, (L, EI, q) = _two_rod_cantilever()
     two["rods"][0]["accuracy"], two["rods"][1]["accuracy"] = 1e-3, 1e-6
     out = run(two)
     acc, est = out["accuracy"], out["error_estimate"]
