@@ -12,6 +12,7 @@ the relative change of a staggered update (converged below 1e-10).
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -85,17 +86,26 @@ class ProgressBar:
         self.width = width
         self.enabled = enabled and MPI.COMM_WORLD.rank == 0
         self.t0 = time.perf_counter()
+        # under mpirun a line redrawn with "\r" stays unterminated, and Open MPI 5 puts such a
+        # rest in front of the next output on either stream (crosssections.clikit.to_stderr):
+        # there each update is a whole line of its own
+        self.whole_lines = stream is None and "PMIX_RANK" in os.environ
 
     def __call__(self, lam: float, step: int, its: int, note: str = ""):
         if not self.enabled:
             return
         n = int(round(self.width * min(max(lam, 0.0), 1.0)))
         bar = "#" * n + "." * (self.width - n)
-        self.stream.write(f"\rrodfem [{bar}] load {lam:7.4f}  step {step:3d}  newton {its:2d}  "
-                          f"{time.perf_counter() - self.t0:6.1f} s {note:12s}")
+        text = (f"rodfem [{bar}] load {lam:7.4f}  step {step:3d}  newton {its:2d}  "
+                f"{time.perf_counter() - self.t0:6.1f} s {note:12s}")
+        if self.whole_lines:
+            from crosssections.clikit import to_stderr
+            to_stderr(text.rstrip())
+            return
+        self.stream.write("\r" + text)
         self.stream.flush()
 
     def close(self):
-        if self.enabled:
+        if self.enabled and not self.whole_lines:
             self.stream.write("\n")
             self.stream.flush()

@@ -378,6 +378,19 @@ def test_progress_bar_on_stderr(tmp_path):
     assert "rodfem [" not in cp.stderr
 
 
+@pytest.mark.mpi
+def test_progress_under_mpirun_is_whole_lines(tmp_path):
+    """--progress on under mpirun -n 2: each update is a whole line on stderr (a bar redrawn
+    with "\\r" stays unterminated, and Open MPI 5 puts such a rest in front of the next output
+    on either stream: crosssections.clikit.to_stderr), and stdout is the summary alone."""
+    p = _write(tmp_path, BEND)
+    cp = run_module("rodfem", "run", str(p), "--progress", "on", nprocs=2)
+    assert cp.returncode == 0, cp.stderr
+    bars = [ln for ln in cp.stderr.splitlines() if ln.startswith("rodfem [")]
+    assert bars and "load  1.0000" in bars[-1] and "\r" not in cp.stderr
+    assert cp.stdout.startswith("converged: True") and "rodfem [" not in cp.stdout
+
+
 @pytest.mark.parametrize("model,form", [("cosserat", "mixed"), ("cosserat", "displacement"),
                                         ("kirchhoff", None)])
 def test_resultants_along_the_rod(model, form):
