@@ -174,6 +174,11 @@ def _generate_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> Sectio
             for r, surfs in sorted(by_region.items()):
                 gmsh.model.addPhysicalGroup(2, surfs, tag=r + 1)
             tags_present = [r + 1 for r in sorted(by_region)]
+            # every option this mesh depends on is set here (gmsh's defaults where no field
+            # changes them): options are global and outlive a model, and a 3D solid meshed in
+            # a gmsh the caller started leaves its own (tests/test_gmsh_state.py)
+            gmsh.option.setNumber("Mesh.MeshSizeFromPoints", 1)
+            gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 1)
             _corner_fields(spec, size)
             gmsh.option.setNumber("Mesh.MeshSizeMax", size)
             gmsh.option.setNumber("Mesh.MeshSizeMin", 0.0)

@@ -74,7 +74,7 @@ from rodfem.schema import out as O
 
 __all__ = ["quantities", "pair_estimate", "richardson_estimate", "observed_order",
            "rod_factor", "run_rod", "refine_rod", "MAX_ROD_ELEMENTS", "MAX_LEVELS",
-           "ESTIMABLE"]
+           "ESTIMABLE", "rod_blocks"]
 
 log = logging.getLogger("rodfem")
 
@@ -348,7 +348,7 @@ def compare_rod_runs(a: RodRun, b: RodRun, *, seconds: float | None = None) -> O
                          note=why)
 
 
-def _rods(scene) -> tuple:
+def rod_blocks(scene) -> tuple:
     """The scene's rod blocks: its one ``rod``, or every rod of a structure (``rods:``)."""
     return (scene.rod,) if scene.rod is not None else tuple(scene.rods)
 
@@ -369,7 +369,7 @@ def run_rod(scene, solve: Callable[..., RodRun]) -> dict:
     """
     kind = scene.analysis.kind
     estimable = kind in ESTIMABLE and getattr(scene.analysis, "continuation", "load") == "load"
-    rods = _rods(scene)  # a structure (rods:): every rod at once
+    rods = rod_blocks(scene)  # a structure (rods:): every rod at once
     if any(r.accuracy is not None for r in rods):
         if not estimable:
             from rodfem.errors import SceneError
@@ -398,7 +398,7 @@ def _with_elements(scene, counts: Sequence[int]):
 
 def _doubled(scene):
     """The scene on twice the elements: its rod's, or every rod's of a structure (``rods:``)."""
-    return _with_elements(scene, [2 * r.elements for r in _rods(scene)])
+    return _with_elements(scene, [2 * r.elements for r in rod_blocks(scene)])
 
 
 def _log_estimate(est: O.ErrorEstimate) -> None:
@@ -415,7 +415,7 @@ def refine_rod(scene, solve: Callable[..., RodRun]) -> dict:
     and frequencies), the rate of the lowest degree; a level's ``elements`` are the structure's
     total.
     """
-    rods = _rods(scene)
+    rods = rod_blocks(scene)
     tol = min(float(r.accuracy) for r in rods if r.accuracy is not None)
     p = min(r.degree for r in rods)
     rate = 2.0 * p

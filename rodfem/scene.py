@@ -114,7 +114,7 @@ class RodSolve:
     def __call__(self, scene, files: bool = True):
         import numpy as np
 
-        from rodfem.accuracy import RodRun
+        from rodfem.accuracy import RodRun, rod_blocks
         from rodfem.post import gather_nodes
         from rodfem.schema.scene import OutputBlock
         t0 = time.perf_counter()
@@ -129,7 +129,7 @@ class RodSolve:
         out = self.kind.run(built, scene.analysis, ctx)
         nodes = gather_nodes(built.model)
         u_max = float(np.linalg.norm(nodes["x"] - nodes["X"], axis=1).max())
-        rods = (scene.rod,) if scene.rod is not None else scene.rods
+        rods = rod_blocks(scene)
         return RodRun(out, length=float(nodes["s"][-1] - nodes["s"][0]), u_max=u_max,
                       dofs=int(out.get("dofs", 0)),
                       elements=sum(r.elements for r in rods),

@@ -325,4 +325,3 @@ def test_error_lines_stay_whole_beside_stdout_under_mpirun(tmp_path):
     assert p.returncode == 0, p.stderr
     assert p.stderr.splitlines() == [f"crosssections: error: number {k}" for k in range(100)]
     assert p.stdout.splitlines() == [f"table line {k} {i}" for k in range(100) for i in range(50)]
-

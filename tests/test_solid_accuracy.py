@@ -17,6 +17,7 @@ above the difference between 3D elasticity and the closed form:
 from __future__ import annotations
 
 import copy
+import functools
 import math
 
 import numpy as np
@@ -104,14 +105,36 @@ def test_estimate_of_the_nu0_cantilever_is_honest(L, size):
     assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
 
 
+@functools.cache
+def _shaft_run(size: float):
+    """The shaft at this size with its estimate, solved once for the two tests below."""
+    sc, angle = shaft(size=size)
+    return run_scene(sc), angle
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("size", [0.5, 0.35])
+def test_estimate_of_the_shaft_in_torsion_is_safe(size):
+    """[ST] The true error of the twist is at most 3 times its estimate on both meshes. At size
+    0.35 the three meshes show no order (the two coarser, 7 and 11 elements around the circle,
+    are off by -9.7e-5 and -1.2e-4, the reported one by +7.7e-6), and the estimate says so: its
+    note names tip.rotation as pre-asymptotic, a bound."""
+    out, angle = _shaft_run(size)
+    ratio, true = _ratio_twist(out, angle)
+    assert ratio <= HONEST, (ratio, true)
+    if size == 0.35:
+        assert "tip.rotation" in out["error_estimate"]["note"]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("size", [0.5, pytest.param(0.35, marks=pytest.mark.xfail(
-    strict=True, reason="a known over-estimate (32x): the two coarser meshes (7 and 11 "
-    "elements around the circle) are off by -9.7e-5 and -1.2e-4, the reported one by +7.7e-6; "
-    "no order is observable, and the estimate (2.5e-4) flags itself as a bound"))])
+    strict=True, reason="a known over-estimate on the safe side (32x): no order is observable "
+    "on the three meshes, so the estimate (2.5e-4, true error 7.7e-6) is a bound and says so; "
+    "test_estimate_of_the_shaft_in_torsion_is_safe checks that bound"))])
 def test_estimate_of_the_shaft_in_torsion_is_honest(size):
-    sc, angle = shaft(size=size)
-    ratio, true = _ratio_twist(run_scene(sc), angle)
+    """[ST] The true error within a factor 3 of the estimate, both ways."""
+    out, angle = _shaft_run(size)
+    ratio, true = _ratio_twist(out, angle)
     assert 1 / HONEST <= ratio <= HONEST, (ratio, true)
 
 

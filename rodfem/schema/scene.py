@@ -441,11 +441,11 @@ class Scene(Schema):
             raise Invalid("section.stations", "a section varying along a rod is for "
                           f"{one}; in a structure give each rod its own section")
         tols = [i for i, r in enumerate(self.rods or ()) if r.accuracy is not None]
-        for j, r in enumerate(self.rods or ()):
-            if tols and not r.error_estimate:
-                raise Invalid(f"rods[{j}].error_estimate", f"is false, but rods[{tols[0]}]."
-                              "accuracy refines the whole structure until its error estimate "
-                              "(every rod's) is below it", "remove one of the two")
+        off = [j for j, r in enumerate(self.rods or ()) if not r.error_estimate]
+        if tols and off:
+            raise Invalid(f"rods[{off[0]}].error_estimate", f"is false, but rods[{tols[0]}]."
+                          "accuracy refines the whole structure until its error estimate "
+                          "(every rod's) is below it", "remove one of the two")
         for i, r in enumerate(self.rods or ()):
             if isinstance(getattr(r.section, "stations", None), tuple):
                 raise Invalid(f"rods[{i}].section.stations", "a section varying along a rod is "

@@ -290,6 +290,7 @@ def build_solid(
     rank = comm.rank
     info = None
     error = None
+    started_here = False
     if rank == 0:
         started_here = not gmsh.isInitialized()
         if started_here:
@@ -350,6 +351,8 @@ def build_solid(
     if error is not None:
         if rank == 0:
             gmsh.model.remove()
+            if started_here:
+                gmsh.finalize()
         etype, msg = error
         if issubclass(etype, SolidError):
             raise etype(msg)
@@ -362,6 +365,8 @@ def build_solid(
     )
     if rank == 0:
         gmsh.model.remove()
+        if started_here:  # as the section mesher does: no options left behind for the next
+            gmsh.finalize()
     if centerline.mapped:  # straight reference prism -> the curved / twisted solid
         x = mesh.geometry.x
         x[:] = centerline.map_points(x)
