@@ -40,6 +40,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -171,69 +173,97 @@ def _rel_diff(a, b) -> float:
     return float(np.abs(a - b).max() / np.abs(a).max())
 
 
+def _scaled_diff(a, b) -> float:
+    """max |a_ij - b_ij| / sqrt(a_ii a_jj): the difference of two 6x6 matrices entry by entry,
+    each relative to its own row's and column's diagonal (the shear and torsion entries are
+    3-4 orders below EA, and a difference relative to the largest entry would hide them)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    d = np.sqrt(np.abs(np.outer(np.diag(a), np.diag(a))))
+    return float((np.abs(a - b) / d).max())
+
+
+def _station_files(base: dict, n: int, size: float, mesher: str, d: Path) -> list[str]:
+    """The n stations' spec files: chord 2.0 -> 0.6 m, twist 12 -> 0 degrees, the mesh size
+    scaled with the chord, no error estimate."""
+    files = []
+    for i in range(n):
+        t = i / (n - 1)
+        chord = 2.0 + (0.6 - 2.0) * t
+        spec = json.loads(json.dumps(base))
+        spec["name"] = f"station{i:02d}"
+        reg = spec["regions"][0]
+        reg["chord"] = chord
+        reg["angle_deg"] = 12.0 * (1 - t)
+        spec["mesh"] = {"size": size * chord / 1.5, "order": 2, "error_estimate": False,
+                        "mesher": mesher}
+        f = d / f"station{i:02d}.json"
+        f.write_text(json.dumps(spec))
+        files.append(str(f))
+    return files
+
+
 def blade(args) -> None:
     from crosssections.cli import example_path
     from crosssections.schema import load_yaml
 
     base = load_yaml(example_path("blade").read_text())
     n = 8 if args.quick else 50
-    with tempfile.TemporaryDirectory() as d:
-        files = []
-        for i in range(n):
-            t = i / (n - 1)
-            chord = 2.0 + (0.6 - 2.0) * t
-            spec = json.loads(json.dumps(base))
-            spec["name"] = f"station{i:02d}"
-            reg = spec["regions"][0]
-            reg["chord"] = chord
-            reg["angle_deg"] = 12.0 * (1 - t)
-            spec["mesh"] = {"size": args.blade_size * chord / 1.5, "order": 2,
-                            "error_estimate": False}
-            f = Path(d) / f"station{i:02d}.json"
-            f.write_text(json.dumps(spec))
-            files.append(str(f))
-        out = Path(d) / "out"
-        dt = analyze(files, "stiffness,mass", out)
-        res = [json.loads((out / f"station{i:02d}.json").read_text()) for i in range(n)]
-        dt2, same = None, None
-        if args.mpi:  # the same stations spread over 2 ranks (crosssections analyze under mpirun)
-            out2 = Path(d) / "out2"
-            dt2 = analyze(files, "stiffness,mass", out2, ranks=2)
-            same = max(_rel_diff(r["stiffness_matrix"], json.loads(
-                (out2 / f"station{i:02d}.json").read_text())["stiffness_matrix"])
-                for i, r in enumerate(res))
-        cells = [r["mesh"]["cells"] for r in res]
-        tm = sum(r["timings"].get("mesh", 0.0) for r in res)
-        ta = sum(v for r in res for k, v in r["timings"].items()
-                 if k != "mesh" and not k.startswith("anisotropic_"))
-        # the root station with its error estimate (its own run)
-        f = files[0]
-        spec = json.loads(Path(f).read_text())
-        spec["mesh"]["error_estimate"] = True
-        Path(f).write_text(json.dumps(spec))
-        t1 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "crosssections", "analyze", f, "--analyses",
-                        "stiffness,mass", "--json", str(out / "root.json"), "-q"], check=True,
-                       cwd=ROOT)
-        t_root = time.perf_counter() - t1
-        root = json.loads((out / "root.json").read_text())
-    est = root.get("error_estimate") or {}
-    print(f"\n### A {n}-station blade, one process\n")
-    print("| stations | cells per station | process [s] | meshing [s] | analyses [s] | "
-          "per station [s] |")
-    print("|----------|-------------------|-------------|-------------|--------------|"
-          "-----------------|")
-    print(f"| {n} | {min(cells)}-{max(cells)} | {dt:.1f} | {tm:.1f} | {ta:.1f} | "
-          f"{dt / n:.2f} |")
-    if dt2 is not None:
-        print(f"\nThe same {n} stations under `mpirun -n 2` (spread over the ranks, one "
-              f"command): {dt2:.1f} s, {dt / dt2:.2f}x the one-rank process; the 6x6 matrices "
-              f"the same to {same:.1e} (largest entry difference / largest entry).")
+    rows, stiff = [], {}
+    for mesher in args.meshers.split(","):
+        with tempfile.TemporaryDirectory() as d:
+            files = _station_files(base, n, args.blade_size, mesher, Path(d))
+            out = Path(d) / "out"
+            dt = analyze(files, "stiffness,mass", out)
+            res = [json.loads((out / f"station{i:02d}.json").read_text()) for i in range(n)]
+            stiff[mesher] = [r["stiffness_matrix"] for r in res]
+            dt2, same = None, None
+            if args.mpi:  # the same stations spread over 2 ranks (mpirun, one command)
+                out2 = Path(d) / "out2"
+                dt2 = analyze(files, "stiffness,mass", out2, ranks=2)
+                same = max(_rel_diff(r["stiffness_matrix"], json.loads(
+                    (out2 / f"station{i:02d}.json").read_text())["stiffness_matrix"])
+                    for i, r in enumerate(res))
+            cells = [r["mesh"]["cells"] for r in res]
+            tm = sum(r["timings"].get("mesh", 0.0) for r in res)
+            ta = sum(v for r in res for k, v in r["timings"].items()
+                     if k != "mesh" and not k.startswith("anisotropic_"))
+            # the root station with its error estimate (its own run)
+            f = files[0]
+            spec = json.loads(Path(f).read_text())
+            spec["mesh"]["error_estimate"] = True
+            Path(f).write_text(json.dumps(spec))
+            t1 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "crosssections", "analyze", f, "--analyses",
+                            "stiffness,mass", "--json", str(out / "root.json"), "-q"],
+                           check=True, cwd=ROOT)
+            t_root = time.perf_counter() - t1
+            root = json.loads((out / "root.json").read_text())
+        rows.append((mesher, n, cells, dt, tm, ta, dt2, same, t_root,
+                     root.get("error_estimate") or {}))
     nan = float("nan")
-    print(f"\nThe root station with its error estimate (h/2, its own process, {t_root:.1f} s): "
-          f"6x6 stiffness {est.get('stiffness_matrix', nan):.2e}, mass matrix "
-          f"{est.get('mass_matrix', nan):.2e}, largest {est.get('max') or nan:.2e}"
-          " (relative, crosssections.accuracy).")
+    print(f"\n### A {n}-station blade, one process\n")
+    print("| mesher | stations | cells per station | process [s] | meshing [s] | analyses [s] | "
+          "per station [s] | root's estimate: 6x6, mass |")
+    print("|--------|----------|-------------------|-------------|-------------|--------------|"
+          "-----------------|----------------------------|")
+    for mesher, n_, cells, dt, tm, ta, _, _, _, est in rows:
+        print(f"| {mesher} | {n_} | {min(cells)}-{max(cells)} | {dt:.1f} | {tm:.1f} | "
+              f"{ta:.1f} | {dt / n_:.2f} | {est.get('stiffness_matrix', nan):.1e}, "
+              f"{est.get('mass_matrix', nan):.1e} |")
+    for mesher, n_, _, dt, _, _, dt2, same, _, _ in rows:
+        if dt2 is not None:
+            print(f"\nThe same {n_} stations meshed by {mesher} under `mpirun -n 2` (spread "
+                  f"over the ranks, one command): {dt2:.1f} s, {dt / dt2:.2f}x the one-rank "
+                  f"process; the 6x6 matrices the same to {same:.1e} (largest entry difference "
+                  "/ largest entry).")
+    print("\nThe root station's estimate is h/2 (crosssections.accuracy), each in its own "
+          "process (" + ", ".join(f"{r[0]} {r[8]:.1f} s" for r in rows) + ").")
+    if len(stiff) == 2:
+        (m0, k0), (m1, k1) = stiff.items()
+        diff = max(_scaled_diff(a, b) for a, b in zip(k0, k1))
+        print(f"\nThe two meshers' 6x6 matrices differ by at most {diff:.1e} over the "
+              f"{n} stations (max |K_ij({m0}) - K_ij({m1})| / sqrt(K_ii K_jj)), within the sum "
+              "of the two discretisation errors the estimates give.")
 
 
 def main():
@@ -247,6 +277,8 @@ def main():
                     help="the blade's mesh size at a chord of 1.5 m (scaled with the chord)")
     ap.add_argument("--docs", action="store_true",
                     help="also write this output as the docs page docs/benchmarks/throughput.md")
+    ap.add_argument("--meshers", default="layered,gmsh",
+                    help="the blade's meshers, each a run of its own (mesh.mesher)")
     ap.add_argument("--mpi", action="store_true",
                     help="also run the blade's stations spread over 2 ranks (mpirun -n 2)")
     args = ap.parse_args()

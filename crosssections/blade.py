@@ -213,6 +213,11 @@ class SkinPly(Shape):
     d_out: float
     d_in: float
     sector: np.ndarray
+    #: the segment's chordwise range (x/c) and side, for the layered mesher
+    #: (:mod:`crosssections.layered`)
+    x_from: float = 0.0
+    x_to: float = 1.0
+    side: str = "both"
 
     def build(self, occ) -> list[int]:
         a = occ.copy([(2, self.geo.inset(occ, self.d_out))])
@@ -259,6 +264,10 @@ class ClippedPolygon(Shape):
 
     geo: BladeGeometry
     points: np.ndarray
+    #: the web it is a ply of and its chordwise range (x/c), for the layered mesher
+    #: (:mod:`crosssections.layered`)
+    web: int = -1
+    x_range: tuple[float, float] = (0.0, 0.0)
 
     def build(self, occ) -> list[int]:
         a = occ.copy([(2, self.geo.inset(occ, 0.0))])
@@ -334,10 +343,13 @@ def blade_pieces(owner: str, r: Any, named: Mapping[str, Layup],
         yl = float(np.interp(xw, L[:, 0], L[:, 1])) - 0.05
         yu = float(np.interp(xw, U[:, 0], U[:, 1])) + 0.05
         line = geo.xy(np.array([[xw + T / 2, yl], [xw + T / 2, yu]]))
-        for pp in polyline_wall_pieces(f"{owner} web {k}", line, lay):
+        dw = depths(lay) / chord
+        for j, pp in enumerate(polyline_wall_pieces(f"{owner} web {k}", line, lay)):
             quad = np.asarray(pp.shape.points)
-            pieces.append(PlyPiece(shape=ClippedPolygon(geo=geo, points=quad), ply=pp.ply,
-                                   tangent=pp.tangent, label=pp.label))
+            xr = (float(xw + T / 2 - dw[j + 1]), float(xw + T / 2 - dw[j]))
+            pieces.append(PlyPiece(shape=ClippedPolygon(geo=geo, points=quad, web=k,
+                                                        x_range=xr),
+                                   ply=pp.ply, tangent=pp.tangent, label=pp.label))
     tangent = PolylineTangent(points=geo.contour(), closed=True)
     big = 1.0
     for s in segs:
@@ -360,7 +372,9 @@ def blade_pieces(owner: str, r: Any, named: Mapping[str, Layup],
             label = (f"{owner} skin {s['name']} ({s['side']} {s['from']:g}-{s['to']:g}) ply {k} "
                      f"({ply.material}, {ply.angle:g} deg)")
             pieces.append(PlyPiece(shape=SkinPly(geo=geo, d_out=float(d[k]),
-                                                 d_in=float(d[k + 1]), sector=sec),
+                                                 d_in=float(d[k + 1]), sector=sec,
+                                                 x_from=float(s["from"]), x_to=float(s["to"]),
+                                                 side=str(s["side"])),
                                    ply=ply, tangent=tangent, label=label))
     geo.users = len(pieces)
     return pieces

@@ -115,9 +115,14 @@ def default_size(spec: SectionSpec) -> float:
 
 
 def build_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> SectionMesh:
-    """Mesh the spec: from its regions with gmsh, or from its mesh file."""
+    """Mesh the spec: from its regions with gmsh or in layers (``mesh.mesher``), or from its
+    mesh file."""
     if spec.mesh.file is not None:
         return read_mesh(spec.mesh.file, spec.mesh.tags, comm)
+    if spec.mesh.mesher == "layered":
+        from crosssections.layered import layered_mesh
+
+        return layered_mesh(spec, comm)
     return generate_mesh(spec, comm)
 
 

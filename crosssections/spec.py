@@ -82,6 +82,9 @@ class MeshOptions:
     accuracy: float | None = None
     #: estimate the discretisation error (one extra solve at half the size)
     error_estimate: bool = True
+    #: "gmsh" (OCC geometry, any section) or "layered" (the plies of an airfoil region,
+    #: :mod:`crosssections.layered`)
+    mesher: str = "gmsh"
 
 
 @dataclass(frozen=True)
@@ -208,4 +211,4 @@ def _mesh_options(m: sch.MeshBlock, base_dir) -> MeshOptions:
     cr = 1.0 if m.corner_refinement is False else float(m.corner_refinement)
     return MeshOptions(size=m.size, order=m.order, file=file, tags=tags, degree=m.degree,
                        algorithm=m.algorithm, corner_refinement=cr, accuracy=m.accuracy,
-                       error_estimate=bool(m.error_estimate))
+                       error_estimate=bool(m.error_estimate), mesher=m.mesher)

@@ -141,6 +141,10 @@ class MeshBlock(Schema):
     algorithm: Literal[GMSH_ALGORITHMS] = key(
         6, doc="gmsh's 2D algorithm (Mesh.Algorithm): 1 MeshAdapt, 2 Automatic, 5 Delaunay, "
         "6 Frontal-Delaunay, 7 BAMG, 8 Frontal-Delaunay for quads, 9 packing of parallelograms")
+    mesher: Literal["gmsh", "layered"] = key(
+        "gmsh", doc="`gmsh`: any section, from its OCC geometry; `layered`: the plies of an "
+        "`airfoil` region as strips between inset curves, meshed directly (a blade station "
+        "meshes about 20 times faster; crosssections.layered)")
     file: str | None = key(None, doc="a mesh to read instead (gmsh .msh, XDMF, VTU or anything "
                            "meshio reads; a dolfinx XDMF with meshtags is read by dolfinx), "
                            "relative to the spec's folder")
@@ -158,6 +162,9 @@ class MeshBlock(Schema):
                                "`error_estimate` in the JSON); false skips it")
 
     def __check__(self):
+        if self.mesher == "layered" and self.file is not None:
+            raise Invalid("mesher", "is layered, but the mesh is read from `file`",
+                          "drop mesh.mesher, or mesh the regions instead of reading a file")
         if self.accuracy is not None and self.file is not None:
             raise Invalid("accuracy", "needs a generated mesh: a mesh read from `file` cannot "
                           "be refined", "drop mesh.accuracy, or mesh the regions instead")
