@@ -2,7 +2,7 @@
 the same run.
 
     .venv/bin/python benchmarks/throughput.py [--quick] [--no-peers] [--only batch,blade] [--mpi]
-                                              [--docs]
+                                              [--meshers layered,gmsh] [--docs]
 
 **A batch of 20 sections.** Rectangles of width b = 1 and depths d = 1, 1.2, ..., 4.8 (E = 1,
 nu = 0), torsion and shear analyses (J, shear centre, shear stiffness; sectionproperties'
@@ -23,10 +23,13 @@ skins, UD spar caps, balsa-cored trailing edge, one sandwich web; orthotropic pl
 fully coupled anisotropic analysis) at 50 stations whose chord tapers linearly from 2.0 m to
 0.6 m and whose twist goes from 12 to 0 degrees, the mesh size scaled with the chord (about 10k
 cells each), the 6x6 stiffness and the mass matrix per station, one process (goal: under a
-minute on this 2-core machine). There is no peer in the run (sectionproperties has no
+minute on this 2-core machine), once with each mesher (``--meshers``): ``mesh.mesher:
+layered`` (crosssections.layered: the plies meshed directly in layers) and ``gmsh`` (the OCC
+plies meshed by gmsh, the default). There is no peer in the run (sectionproperties has no
 anisotropic 6x6; VABS and BECAS are not installable here). The error estimate of one station
-(the root) is reported from its own run. With ``--mpi`` the same stations also run as one
-command under ``mpirun -n 2`` (``crosssections analyze`` spreads several specs over the ranks).
+(the root) is reported from its own run, and the two meshers' 6x6 matrices are compared station
+by station. With ``--mpi`` the same stations also run as one command under ``mpirun -n 2``
+(``crosssections analyze`` spreads several specs over the ranks).
 """
 
 from __future__ import annotations
@@ -261,10 +264,13 @@ def blade(args) -> None:
     if len(stiff) == 2:
         (m0, k0), (m1, k1) = stiff.items()
         diff = max(_scaled_diff(a, b) for a, b in zip(k0, k1))
-        print(f"\nThe two meshers' 6x6 matrices differ by at most {diff:.1e} over the "
-              f"{n} stations (max |K_ij({m0}) - K_ij({m1})| / sqrt(K_ii K_jj)), within the sum "
-              "of the two discretisation errors the estimates give.")
-
+        fro = [float(np.linalg.norm(np.subtract(a, b)) / np.linalg.norm(b))
+               for a, b in zip(k0, k1)]
+        e0, e1 = rows[0][9].get("stiffness_matrix", nan), rows[1][9].get("stiffness_matrix", nan)
+        print(f"\nThe two meshers' 6x6 matrices over the {n} stations: entry by entry (max "
+              f"|K_ij({m0}) - K_ij({m1})| / sqrt(K_ii K_jj)) at most {diff:.1e}; as the "
+              f"estimate measures them (Frobenius, relative) at most {max(fro):.1e}, at the "
+              f"root {fro[0]:.1e} against the sum of the two estimates {e0 + e1:.1e}.")
 
 def main():
     ap = argparse.ArgumentParser()
