@@ -377,7 +377,8 @@ class Section:
         return MeshInfo(cells=self.smesh.num_cells_global(),
                         dofs=dofs, degree=disc.degree,
                         geometry_order=self.smesh.geometry_order, size=size,
-                        ranks=self.comm.size, parts=self.smesh.num_parts)
+                        ranks=self.comm.size, parts=self.smesh.num_parts,
+                        mesher="file" if self.spec.mesh.file else self.spec.mesh.mesher)
 
     def compute(self, name: str) -> Any:
         """The solution or result ``name`` of :data:`STEPS`, with what it needs first; each is

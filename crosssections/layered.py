@@ -5,10 +5,11 @@ The geometry is the one :mod:`crosssections.blade` gives OCC, built here without
 
 - Levels. Every ply boundary of every skin segment is a depth d, and the curve at depth d is
   the airfoil offset inward by d (:func:`crosssections.geometry.airfoil_inset`, the same
-  construction the OCC plies use), split at its two corners (the trailing-edge tip, where the
-  offset surfaces cross, and the leading edge) into an upper chain (tip -> leading edge) and a
-  lower chain (leading edge -> tip). Each chain is the interpolating cubic spline through its
-  points, parametrised by chord length, as OCC's splines between the same corners
+  construction the OCC plies use), split at its trailing-edge tip (where the offset surfaces
+  cross) and its leading edge (its corners farthest aft and forward) into an upper chain
+  (tip -> leading edge) and a lower chain (leading edge -> tip). Between each two of its
+  corners a chain is the interpolating cubic spline through its points, parametrised by chord
+  length, as OCC's splines between the same corners
   (:func:`crosssections.geometry._occ_ring_surface`); d = 0 is the airfoil itself, a spline
   through each surface (:func:`crosssections.geometry.occ_airfoil_surface`). The depths of all
   segments together make the levels, and each layer between two levels is divided into
@@ -55,7 +56,7 @@ from mpi4py import MPI
 
 import numpy as np
 
-from crosssections.errors import MeshError
+from crosssections.errors import CrossSectionError, MeshError
 
 __all__ = ["layered_mesh", "layered_cells"]
 
@@ -67,28 +68,54 @@ def _refuse(what: str) -> MeshError:
 
 # ----------------------------------------------------------------------------- one chain
 class _Chain:
-    """A cubic spline through points from one corner to the next, parametrised by arc
-    length s in [0, length] (through a dense table of the chord-length parameter)."""
+    """The curve through points from one corner to the next: a cubic spline between each two
+    of its corners (OCC's splines, :func:`crosssections.geometry._occ_ring_surface`), each
+    parametrised by chord length u, the whole by arc length s in [0, length] (through a dense
+    table of g = the pieces' u laid end to end)."""
 
-    def __init__(self, P: np.ndarray, h: float):
+    def __init__(self, P: np.ndarray, h: float, corners: np.ndarray | None = None):
         from scipy.interpolate import make_interp_spline
 
         P = np.asarray(P, dtype=float)
-        u = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(P, axis=0), axis=1))]
-        keep = np.r_[True, np.diff(u) > 1e-14 * max(u[-1], 1e-300)]
-        P, u = P[keep], u[keep]
+        c = np.zeros(len(P), dtype=bool) if corners is None else np.asarray(corners, bool)
+        step = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        keep = np.r_[True, step > 1e-14 * max(float(step.sum()), 1e-300)]
+        P, c = P[keep], c[keep]
         if len(P) < 2:
             raise _refuse("a level of the skin has fewer than two points")
-        self.spline = make_interp_spline(u, P, k=min(3, len(P) - 1))
-        m = max(8 * (len(P) - 1), int(math.ceil(8.0 * u[-1] / h)) + 1, 16)
-        self.u = np.linspace(0.0, u[-1], m)
-        self.X = self.spline(self.u)
+        ends = [0] + [i for i in range(1, len(P) - 1) if c[i]] + [len(P) - 1]
+        self.splines, offsets = [], [0.0]
+        gs, Xs = [np.zeros(1)], [P[:1]]
+        for a, b in zip(ends[:-1], ends[1:]):
+            Q = P[a:b + 1]
+            u = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(Q, axis=0), axis=1))]
+            sp = make_interp_spline(u, Q, k=min(3, len(Q) - 1))
+            m = max(8 * (len(Q) - 1), int(math.ceil(8.0 * u[-1] / h)) + 1, 16)
+            uu = np.linspace(0.0, u[-1], m)[1:]
+            self.splines.append(sp)
+            gs.append(offsets[-1] + uu)
+            Xs.append(sp(uu))
+            offsets.append(offsets[-1] + float(u[-1]))
+        self.offsets = np.asarray(offsets)
+        self.g = np.concatenate(gs)
+        self.X = np.vstack(Xs)
         self.s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(self.X, axis=0), axis=1))]
         self.length = float(self.s[-1])
         self._tree = None
 
+    def _eval(self, g: np.ndarray | float) -> np.ndarray:
+        g = np.asarray(g, dtype=float)
+        flat = g.reshape(-1)
+        p = np.clip(np.searchsorted(self.offsets[1:], flat, side="right"), 0,
+                    len(self.splines) - 1)
+        out = np.empty((len(flat), 2))
+        for k in np.unique(p):
+            sel = p == k
+            out[sel] = self.splines[k](flat[sel] - self.offsets[k])
+        return out.reshape(g.shape + (2,))
+
     def at(self, s: np.ndarray | float) -> np.ndarray:
-        return self.spline(np.interp(s, self.s, self.u))
+        return self._eval(np.interp(s, self.s, self.g))
 
     def cross(self, c0: np.ndarray, e: np.ndarray) -> float | None:
         """Arc length where the chain crosses the line c0 + t e; None if it does not, an error
@@ -106,12 +133,12 @@ class _Chain:
         if f[i] == 0:
             return float(self.s[i])
 
-        def g(u: float) -> float:
-            x = self.spline(u)
+        def f_at(g: float) -> float:
+            x = self._eval(g)
             return float(e[0] * (x[1] - c0[1]) - e[1] * (x[0] - c0[0]))
 
-        u = brentq(g, self.u[i], self.u[i + 1], xtol=1e-15 * max(1.0, self.u[-1]))
-        return float(np.interp(u, self.u, self.s))
+        g = brentq(f_at, self.g[i], self.g[i + 1], xtol=1e-15 * max(1.0, self.g[-1]))
+        return float(np.interp(g, self.g, self.s))
 
     def project(self, P: np.ndarray) -> np.ndarray:
         """Arc length of the nearest point of the chain's dense table to each point."""
@@ -235,18 +262,17 @@ def _level_chains(blade: _Blade, d: float, h: float) -> tuple[_Chain, _Chain]:
         return _Chain(U[::-1], h), _Chain(L, h)
     R, corner = airfoil_inset(U, L, d)
     ks = np.flatnonzero(corner)
-    if len(ks) != 2:
-        raise _refuse(f"the skin's surface at depth {d:g} has {len(ks)} corners (the layered "
-                      "mesher follows the two of a smooth airfoil: its trailing-edge tip and "
-                      "its leading edge)")
+    if len(ks) < 2:
+        raise _refuse(f"the skin's surface at depth {d:g} has {len(ks)} corners (it needs its "
+                      "trailing-edge tip and its leading edge)")
     x = blade.unit_x(R[ks])
-    tip, le = (ks[0], ks[1]) if x[0] > x[1] else (ks[1], ks[0])
+    tip, le = int(ks[np.argmax(x)]), int(ks[np.argmin(x)])
     n = len(R)
-    R = np.roll(R, -tip, axis=0)
+    R, corner = np.roll(R, -tip, axis=0), np.roll(corner, -tip)
     j = (le - tip) % n
-    up = R[: j + 1]
-    lo = np.vstack([R[j:], R[:1]])
-    return _Chain(up, h), _Chain(lo, h)
+    up, cu = R[: j + 1], corner[: j + 1]
+    lo, cl = np.vstack([R[j:], R[:1]]), np.r_[corner[j:], corner[:1]]
+    return _Chain(up, h, cu), _Chain(lo, h, cl)
 
 
 # ----------------------------------------------------------------------------- the mesh
@@ -533,8 +559,11 @@ def layered_mesh(spec, comm: MPI.Comm = MPI.COMM_WORLD):
     if comm.rank == 0:
         try:
             x, cells, own = layered_cells(spec.regions, size, order)
-        except MeshError as e:
+        except CrossSectionError as e:  # ours, with the key and the fix
             error = str(e)
+        except Exception as e:  # every rank must hear of it (no hang)
+            error = (f"mesh.mesher: the layered mesher failed ({type(e).__name__}: {e}); use "
+                     "mesher: gmsh (the default)")
     error = comm.bcast(error, root=0)
     if error is not None:
         raise MeshError(error)

@@ -42,7 +42,8 @@ from crosssections.lean import dataclass
 @dataclass(frozen=True)
 class MeshInfo:
     """Attributes: cells and dofs (global), element degree, geometry order, mesh size, ranks,
-    and the number of connected parts of the section."""
+    the number of connected parts of the section, and the mesher (``gmsh``, ``layered`` or
+    ``file``)."""
 
     cells: int
     dofs: int
@@ -51,6 +52,7 @@ class MeshInfo:
     size: float | None
     ranks: int
     parts: int = 1
+    mesher: str = "gmsh"
 
 
 def _jsonable(v: Any) -> Any:

@@ -104,6 +104,7 @@ def test_the_6x6_converges_to_the_occ_models_with_an_honest_estimate():
     for size in (0.02, 0.01):
         r = analyze_spec(example(size=size, order=2, mesher="layered"),
                          analyses=["stiffness", "mass"])
+        assert r.mesh.mesher == "layered"
         K, M = np.asarray(r.stiffness_matrix), np.asarray(r.mass_matrix)
         true_k = np.linalg.norm(K - K0) / np.linalg.norm(K0)
         true_m = np.linalg.norm(M - M0) / np.linalg.norm(M0)
@@ -114,7 +115,7 @@ def test_the_6x6_converges_to_the_occ_models_with_an_honest_estimate():
     assert errs[1] <= 0.5 * errs[0]
     g = analyze_spec(example(size=0.01, order=2, error_estimate=False),
                      analyses=["stiffness"])
-    assert errs[1] <= 1.5 * _scaled(g.stiffness_matrix, K0)
+    assert errs[1] <= 1.5 * _scaled(g.stiffness_matrix, K0) and g.mesh.mesher == "gmsh"
 
 
 def _angles(x, cells):
@@ -238,7 +239,30 @@ def test_two_ranks_solve_the_layered_mesh_as_one(tmp_path):
         assert p.returncode == 0, p.stderr
     a, b = json.loads(one.read_text()), json.loads(two.read_text())
     assert b["mesh"]["ranks"] == 2 and b["mesh"]["cells"] == a["mesh"]["cells"]
+    assert a["mesh"]["mesher"] == b["mesh"]["mesher"] == "layered"
     Ka, Kb = np.asarray(a["stiffness_matrix"]), np.asarray(b["stiffness_matrix"])
     assert _scaled(Kb, Ka) < 1e-9
     assert np.allclose(b["mass_matrix"], a["mass_matrix"], rtol=1e-12,
                        atol=1e-12 * np.abs(a["mass_matrix"]).max())
+
+
+def test_a_level_is_a_spline_between_each_two_of_its_corners():
+    """crosssections.layered._Chain: between two corners the interpolating spline, as OCC's
+    between the same corners; across a corner no smoothing. Points along two straight legs
+    (1 long, then 0.5, meeting at a right angle): with the corner flagged every point of the
+    chain lies on a leg (a spline through collinear points is their line) and the length is
+    1.5 exactly; a single spline through all of them overshoots the corner."""
+    from crosssections.layered import _Chain
+
+    P = np.r_[np.c_[np.linspace(0, 1, 6), np.zeros(6)],
+              np.c_[np.ones(3), np.linspace(0, 0.5, 4)[1:]]]
+    corner = np.zeros(len(P), dtype=bool)
+    corner[5] = True
+    ch = _Chain(P, 0.05, corner)
+    assert ch.length == pytest.approx(1.5, rel=1e-12)
+    X = ch.at(np.linspace(0, 1.5, 301))
+    on_leg = np.minimum(np.abs(X[:, 1]), np.abs(X[:, 0] - 1.0))
+    assert on_leg.max() < 1e-12
+    assert np.allclose(ch.at(1.0), [1.0, 0.0], atol=1e-12)
+    smooth = _Chain(P, 0.05).at(np.linspace(0, 1.5, 301))
+    assert np.minimum(np.abs(smooth[:, 1]), np.abs(smooth[:, 0] - 1.0)).max() > 1e-3

@@ -55,6 +55,8 @@ class MeshInfo(Schema):
     size: float | None = key(None, doc="mesh size used (null for a mesh read from a file "
                              "without mesh.size)", unit="length")
     ranks: int = key(ge=1, doc="MPI ranks")
+    mesher: str = key("gmsh", doc="`gmsh` or `layered` (`mesh.mesher`), `file` for a mesh "
+                      "read from `mesh.file`")
     parts: int = key(1, ge=1, doc="connected parts of the section (several: tied by rigid "
                      "diaphragms; shear factors then lose their single-section meaning)")
 
