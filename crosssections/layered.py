@@ -41,9 +41,14 @@ and webs that lie inside one segment on each surface. Anything else is refused w
 to change (``mesh.mesher: gmsh`` meshes every section).
 
 Why: a blade station's OCC geometry (11 cuts and 14 intersections for the example's plies,
-a fragment of 38 pieces) and gmsh's 2D mesher took 1.9 of its 2.6 s; this mesher takes about
-0.05 s for the same 10k cells (benchmarks/throughput.py). BECAS's shellexpander and PreVABS
-mesh their layups in the same layered way.
+a fragment of 38 pieces) and gmsh's 2D mesher took 1.5 s of its 2.2 s on average over the
+50-station blade of benchmarks/throughput.py (8k-18k cells); this mesher takes 0.21 s, and the
+blade 43 s instead of 110 s. BECAS's shellexpander and PreVABS mesh their layups in the same
+layered way.
+
+Known limit: the levels are shared by all segments, so a ply boundary of one segment at a depth
+the neighbouring segments' plies do not have adds a layer there too (thin where two segments'
+depths are close: cells as long as ``size`` and as thick as the depths' difference).
 """
 
 from __future__ import annotations

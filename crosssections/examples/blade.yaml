@@ -32,4 +32,4 @@ regions:
       - {from: 0.45, to: 1.0, side: both, layup: te}
     webs:
       - {at: 0.3, layup: web}
-mesh: {size: 0.005, order: 2}
+mesh: {size: 0.005, order: 2}   # mesher: layered meshes the plies in layers, about 7 times faster
