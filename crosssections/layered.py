@@ -57,13 +57,11 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from mpi4py import MPI
-
 import numpy as np
 
-from crosssections.errors import CrossSectionError, MeshError
+from crosssections.errors import MeshError
 
-__all__ = ["layered_mesh", "layered_cells"]
+__all__ = ["layered_cells"]
 
 
 def _refuse(what: str) -> MeshError:
@@ -547,46 +545,3 @@ def _quadratic(cells: np.ndarray, x: np.ndarray, remap: np.ndarray,
     n = len(cells)
     m = inv.reshape(3, n).T + len(x)
     return np.hstack([cells, m]), np.vstack([x, mid])
-
-
-def layered_mesh(spec, comm: MPI.Comm = MPI.COMM_WORLD):
-    """The :class:`~crosssections.mesh.SectionMesh` of a blade section meshed in layers
-    (rank 0 meshes, dolfinx distributes), tagged as gmsh's: region position + 1."""
-    import basix.ufl
-    import dolfinx
-    import ufl
-
-    from crosssections.mesh import SectionMesh, default_size
-
-    order = spec.mesh.order
-    size = spec.mesh.size or default_size(spec)
-    error = None
-    if comm.rank == 0:
-        try:
-            x, cells, own = layered_cells(spec.regions, size, order)
-        except CrossSectionError as e:  # ours, with the key and the fix
-            error = str(e)
-        except Exception as e:  # every rank must hear of it (no hang)
-            error = (f"mesh.mesher: the layered mesher failed ({type(e).__name__}: {e}); use "
-                     "mesher: gmsh (the default)")
-    error = comm.bcast(error, root=0)
-    if error is not None:
-        raise MeshError(error)
-    if comm.rank != 0:
-        x = np.empty((0, 2))
-        cells = np.empty((0, 3 if order == 1 else 6), dtype=np.int64)
-        own = np.empty(0, dtype=np.int32)
-    element = basix.ufl.element("Lagrange", "triangle", order, shape=(2,))
-    mesh = dolfinx.mesh.create_mesh(comm, cells, np.ascontiguousarray(x), ufl.Mesh(element))
-    present = sorted({int(t) + 1 for t in comm.bcast(np.unique(own) if comm.rank == 0 else None,
-                                                      root=0)})
-    values = comm.bcast(own + 1 if comm.rank == 0 else None, root=0)
-    tdim = mesh.topology.dim
-    orig = np.asarray(mesh.topology.original_cell_index, dtype=np.int64)
-    nloc = mesh.topology.index_map(tdim).size_local
-    ct = dolfinx.mesh.meshtags(mesh, tdim, np.arange(nloc, dtype=np.int32),
-                               values[orig[:nloc]].astype(np.int32))
-    mesh.name = "section"
-    return SectionMesh(mesh=mesh, cell_tags=ct,
-                       tag_material={t: spec.regions[t - 1].material for t in present},
-                       tag_region={t: t - 1 for t in present}, geometry_order=order)

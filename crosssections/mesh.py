@@ -25,7 +25,7 @@ import ufl
 
 import numpy as np
 
-from crosssections.errors import MeshError, SpecError
+from crosssections.errors import CrossSectionError, MeshError, SpecError
 from crosssections.lean import dataclass
 from crosssections.spec import SectionSpec
 
@@ -120,8 +120,6 @@ def build_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> SectionMes
     if spec.mesh.file is not None:
         return read_mesh(spec.mesh.file, spec.mesh.tags, comm)
     if spec.mesh.mesher == "layered":
-        from crosssections.layered import layered_mesh
-
         return layered_mesh(spec, comm)
     return generate_mesh(spec, comm)
 
@@ -141,6 +139,46 @@ def generate_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> Section
         spec, mesh=dataclasses.replace(spec.mesh, size=size)), k), comm)
     sm.mesh.geometry.x[:, :2] /= k
     return sm
+
+
+def layered_mesh(spec: SectionSpec, comm: MPI.Comm = MPI.COMM_WORLD) -> SectionMesh:
+    """The :class:`SectionMesh` of a blade section meshed in layers
+    (:func:`crosssections.layered.layered_cells`; rank 0 meshes, dolfinx distributes), tagged
+    as gmsh's: region position + 1."""
+    from crosssections.layered import layered_cells
+
+    order = spec.mesh.order
+    size = spec.mesh.size or default_size(spec)
+    error = None
+    if comm.rank == 0:
+        try:
+            x, cells, own = layered_cells(spec.regions, size, order)
+        except CrossSectionError as e:  # ours, with the key and the fix
+            error = str(e)
+        except Exception as e:  # every rank must hear of it (no hang)
+            error = (f"mesh.mesher: the layered mesher failed ({type(e).__name__}: {e}); use "
+                     "mesher: gmsh (the default)")
+    error = comm.bcast(error, root=0)
+    if error is not None:
+        raise MeshError(error)
+    if comm.rank != 0:
+        x = np.empty((0, 2))
+        cells = np.empty((0, 3 if order == 1 else 6), dtype=np.int64)
+        own = np.empty(0, dtype=np.int32)
+    element = basix.ufl.element("Lagrange", "triangle", order, shape=(2,))
+    mesh = dolfinx.mesh.create_mesh(comm, cells, np.ascontiguousarray(x), ufl.Mesh(element))
+    present = sorted({int(t) + 1 for t in comm.bcast(np.unique(own) if comm.rank == 0 else None,
+                                                      root=0)})
+    values = comm.bcast(own + 1 if comm.rank == 0 else None, root=0)
+    tdim = mesh.topology.dim
+    orig = np.asarray(mesh.topology.original_cell_index, dtype=np.int64)
+    nloc = mesh.topology.index_map(tdim).size_local
+    ct = dolfinx.mesh.meshtags(mesh, tdim, np.arange(nloc, dtype=np.int32),
+                               values[orig[:nloc]].astype(np.int32))
+    mesh.name = "section"
+    return SectionMesh(mesh=mesh, cell_tags=ct,
+                       tag_material={t: spec.regions[t - 1].material for t in present},
+                       tag_region={t: t - 1 for t in present}, geometry_order=order)
 
 
 def _mesh_threads(comm: MPI.Comm) -> int:
