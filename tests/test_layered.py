@@ -266,3 +266,16 @@ def test_a_level_is_a_spline_between_each_two_of_its_corners():
     assert np.allclose(ch.at(1.0), [1.0, 0.0], atol=1e-12)
     smooth = _Chain(P, 0.05).at(np.linspace(0, 1.5, 301))
     assert np.minimum(np.abs(smooth[:, 1]), np.abs(smooth[:, 0] - 1.0)).max() > 1e-3
+
+
+def test_accuracy_on_demand_refines_layered_meshes():
+    """mesh.accuracy with the layered mesher (the loop refines mesh.size of the same spec, so
+    every level is layered): it stops when the estimate is below the tolerance, and the result
+    is the last level's layered mesh (measured on this 0.6 m station: 629 cells, estimate
+    2.1e-2, then 3,082 cells, 7.7e-4)."""
+    r = analyze_spec(example(0.6, 0.0, size=0.02, order=2, mesher="layered", accuracy=1e-3),
+                     analyses=["stiffness", "mass"])
+    acc = r.accuracy
+    assert acc["reached"] and len(acc["levels"]) >= 2, acc
+    assert r.error_estimate["max"] < 1e-3
+    assert r.mesh.mesher == "layered" and r.mesh.cells == acc["levels"][-1]["cells"]
