@@ -235,9 +235,8 @@ class _Blade:
         return p[0], e / np.linalg.norm(e)
 
 
-def _levels(blade: _Blade, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """Depths of the levels (ply boundaries of every segment, and the sub-layers between) and
-    whether each is a ply boundary."""
+def _levels(blade: _Blade, h: float) -> np.ndarray:
+    """Depths of the levels: the ply boundaries of every segment, and the sub-layers between."""
     chord = blade.geo.chord
     tol = 1e-9 * chord
     D = np.unique(np.concatenate([s["depths"] for s in blade.segments]))
@@ -245,14 +244,13 @@ def _levels(blade: _Blade, h: float) -> tuple[np.ndarray, np.ndarray]:
     for d in D[1:]:
         if d - merged[-1] > tol:
             merged.append(d)
-    out, boundary = [merged[0]], [True]
+    out = [merged[0]]
     for a, b in zip(merged[:-1], merged[1:]):
         n = max(1, int(math.ceil((b - a) / h - 1e-9)))
         out.extend(a + (b - a) * np.arange(1, n + 1) / n)
-        boundary.extend([False] * (n - 1) + [True])
     out_a = np.asarray(out)
     out_a[0] = 0.0
-    return out_a, np.asarray(boundary)
+    return out_a
 
 
 def _level_chains(blade: _Blade, d: float, h: float) -> tuple[_Chain, _Chain]:
@@ -290,7 +288,7 @@ def layered_cells(regions: Sequence[Any], size: float, order: int = 2):
                         "gmsh")
     blade = _Blade(regions)
     h = float(size)
-    depths, _ = _levels(blade, h)
+    depths = _levels(blade, h)
     chord = blade.geo.chord
     tol = 1e-9 * chord
     nlev = len(depths)

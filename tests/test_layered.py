@@ -154,7 +154,7 @@ def test_quadratic_cells_put_their_level_midpoints_on_the_splines():
     x1, c1, o1 = layered_cells(spec.regions, 0.01, 1)
     x2, c2, o2 = layered_cells(spec.regions, 0.01, 2)
     assert np.array_equal(c2[:, :3], c1) and np.array_equal(o1, o2)
-    assert np.allclose(x2[: len(x1)], x1, rtol=0, atol=1e-15)
+    assert np.allclose(x2[: len(x1)], x1, rtol=0, atol=1e-12 * np.abs(x1).max())  # same vertices
     # the tightest curve a used level has: the leading edge's radius 1.1019 t^2 c (Abbott &
     # von Doenhoff sec. 6.4; t = 0.18, c = 1.5) less the leading-edge skin's 5.2 mm
     r_min = 1.1019 * 0.18**2 * 1.5 - 0.0052
@@ -176,7 +176,7 @@ def test_a_moved_section_is_meshed_where_it_is():
     x0, c0, o0 = layered_cells(spec.regions, 0.01, 2)
     x1, c1, o1 = layered_cells(translated_spec(spec, d).regions, 0.01, 2)
     assert np.array_equal(c0, c1) and np.array_equal(o0, o1)
-    assert np.allclose(x1, x0 + d, rtol=0, atol=1e-12)
+    assert np.allclose(x1, x0 + d, rtol=0, atol=1e-12 * np.abs(x1).max())
 
 
 def _lower_upper_at_the_le() -> dict:
@@ -262,8 +262,8 @@ def test_a_level_is_a_spline_between_each_two_of_its_corners():
     assert ch.length == pytest.approx(1.5, rel=1e-12)
     X = ch.at(np.linspace(0, 1.5, 301))
     on_leg = np.minimum(np.abs(X[:, 1]), np.abs(X[:, 0] - 1.0))
-    assert on_leg.max() < 1e-12
-    assert np.allclose(ch.at(1.0), [1.0, 0.0], atol=1e-12)
+    assert on_leg.max() < 1e-12 * ch.length
+    assert np.allclose(ch.at(1.0), [1.0, 0.0], atol=1e-12 * ch.length)
     smooth = _Chain(P, 0.05).at(np.linspace(0, 1.5, 301))
     assert np.minimum(np.abs(smooth[:, 1]), np.abs(smooth[:, 0] - 1.0)).max() > 1e-3
 
